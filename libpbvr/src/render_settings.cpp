@@ -23,6 +23,11 @@ void RenderSettings::validate() const {
     throw InvalidArgumentError("particle budget must be at most 2^40 (" +
                                std::to_string(kMaxParticleBudget) + "), got " +
                                std::to_string(particleBudget));
+  if (!(std::isfinite(unitDistance) && unitDistance > 0.0))
+    throw InvalidArgumentError("unit distance must be finite and > 0, got " +
+                               std::to_string(unitDistance));
+  if (density != DensityModel::Paper && density != DensityModel::OpacityCorrect)
+    throw InvalidArgumentError("unknown density model");
   if (threads < 0 || threads > kMaxThreads)
     throw InvalidArgumentError("thread count must be in 0.." + std::to_string(kMaxThreads) +
                                ", got " + std::to_string(threads));

@@ -19,6 +19,30 @@ enum class Classification {
   Pixel,
 };
 
+/// How many particles a cell gets and which of them are kept (ARCHITECTURE.md,
+/// decision 5).
+enum class DensityModel {
+  /// The seed's model (default): p_cell = V_cell / V_grid * p_max, rounded
+  /// stochastically; a particle is kept with probability alpha(s). Its expected
+  /// image is the emission-absorption integral with extinction per unit ray
+  /// length sigma = (p_max / V_grid) * alpha(s) * A_sub(z) * cos(theta), where
+  /// A_sub(z) is the world area of one subpixel at view depth z and theta the
+  /// angle between the ray and the view direction; it depends on l and p_max.
+  Paper,
+  /// The TF opacity is the opacity of a slab of thickness `unitDistance` (as
+  /// VTK's ScalarOpacityUnitDistance): sigma = -ln(1 - alpha(s)) / d. The
+  /// particle density is n = sigma / (A_sub(z) cos(theta)), realised as a
+  /// Poisson process (Poisson counts at an upper-bound density per cell, then
+  /// exact thinning), so the expected image is the standard volume rendering
+  /// integral for any subpixel level. The count follows from the TF, the view
+  /// and l; particleBudget caps it (FrameStats says when it binds).
+  OpacityCorrect,
+};
+
+/// Opacity-correct mode: table opacities above this are treated as this
+/// (sigma would be infinite at 1): at most -ln(1e-3) / d = 6.9 / d.
+inline constexpr float kMaxCorrectOpacity = 0.999f;
+
 struct RenderSettings {
   int width = 512;
   int height = 512;
@@ -27,6 +51,10 @@ struct RenderSettings {
   /// Particle budget p_max: the expected number of generated particles,
   /// at most kMaxParticleBudget.
   std::uint64_t particleBudget = 1'000'000;
+  DensityModel density = DensityModel::Paper;
+  /// Opacity-correct mode: the length (world units) over which a TF opacity
+  /// alpha is reached; > 0 and finite.
+  double unitDistance = 1.0;
   /// Frame seed of the counter-based random numbers.
   std::uint64_t seed = 1;
   Classification classification = Classification::Post;
