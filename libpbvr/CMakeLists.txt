@@ -17,6 +17,7 @@ add_library(pbvr STATIC
   src/cpu/cpu_backend.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp
+  src/io/pfm_format.cpp
   src/io/png_writer.cpp
   src/io/read_mesh.cpp
 )

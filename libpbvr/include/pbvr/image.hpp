@@ -30,4 +30,11 @@ void writePng(const std::string& path, const Image& image);
 /// The PNG bytes that writePng would write.
 std::vector<std::uint8_t> encodePng(const Image& image);
 
+/// Writes RGB as a little-endian portable float map (.pfm), losslessly; alpha
+/// is not stored. Throws FileError if the file cannot be written.
+void writePfm(const std::string& path, const Image& image);
+/// Reads what writePfm writes (alpha becomes 1). Throws FileError for a
+/// missing, malformed, truncated or big-endian file.
+Image readPfm(const std::string& path);
+
 }  // namespace pbvr
