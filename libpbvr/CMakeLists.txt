@@ -9,6 +9,7 @@ add_library(pbvr STATIC
   src/image_metrics.cpp
   src/mesh.cpp
   src/mesh_generators.cpp
+  src/progressive.cpp
   src/render_settings.cpp
   src/renderer.cpp
   src/scene.cpp

@@ -10,10 +10,14 @@ set(PBVR_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder
 add_executable(pbvr_tests
   test_budget.cpp
   test_emission.cpp
+  test_image_metrics.cpp
   test_io.cpp
   test_mesh_generators.cpp
   test_mesh_validation.cpp
+  test_opacity_mode.cpp
   test_png.cpp
+  test_poisson.cpp
+  test_progressive.cpp
   test_projection.cpp
   test_render.cpp
   test_render_cpu_vs_cuda.cpp

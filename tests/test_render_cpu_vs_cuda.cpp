@@ -33,7 +33,7 @@ Difference compare(const Image& a, const Image& b) {
   return d;
 }
 
-TEST(CpuVsCuda, SameImageForEveryClassification) {
+TEST(CpuVsCuda, SameImageForEveryClassificationAndDensityModel) {
   if (!cudaAvailable()) GTEST_SKIP() << "no CUDA device (or built without CUDA)";
   const Scene scene(test::spxMesh().view(), "density");
   TransferFunction tf = TransferFunction::preset("rainbow", 0.8f);
@@ -45,12 +45,21 @@ TEST(CpuVsCuda, SameImageForEveryClassification) {
   settings.particleBudget = 2'000'000;
   const Camera camera = Camera::frame(scene.bounds(), 320.0 / 240.0, 30.0, 20.0);
   Renderer cpu(BackendKind::Cpu), cuda(BackendKind::Cuda);
-  for (Classification c : {Classification::Post, Classification::Pre, Classification::Pixel}) {
+  for (int run = 0; run < 6; ++run) {
+    // Both density models; the last opacity run has a budget that binds, so
+    // the scale from the exact fixed-point sum is compared too.
+    const auto c = static_cast<Classification>(run % 3);
     settings.classification = c;
+    settings.density = run < 3 ? DensityModel::Paper : DensityModel::OpacityCorrect;
+    settings.unitDistance = 0.05 * scene.bounds().radius();
+    if (run == 5) settings.particleBudget = 100'000;
     settings.depthEnhancement = c == Classification::Pre;
     settings.gaussian = c == Classification::Pixel;
     const Frame a = cpu.render(scene, tf, camera, settings);
     const Frame b = cuda.render(scene, tf, camera, settings);
+    SCOPED_TRACE(run);
+    EXPECT_EQ(a.stats.expectedCandidates, b.stats.expectedCandidates);
+    EXPECT_EQ(a.stats.densityScale, b.stats.densityScale);
     EXPECT_EQ(a.stats.particlesGenerated, b.stats.particlesGenerated);
     EXPECT_EQ(a.stats.particlesEmitted, b.stats.particlesEmitted);
     EXPECT_EQ(a.stats.particlesProjected, b.stats.particlesProjected);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/opacity_density.hpp"
 #include "core/projection.hpp"
 #include "core/superimpose.hpp"
 #include "core/tf_lookup.hpp"
@@ -20,11 +21,19 @@ namespace pbvr::detail {
 struct FramePlan {
   int width = 0, height = 0, level = 1;
   std::uint64_t seed = 0;
-  double particlesPerVolume = 0.0;  // p_max / V_grid
+  double particlesPerVolume = 0.0;  // paper mode: p_max / V_grid
+  int density = kPaperDensity;      // DensityMode
+  /// Opacity-correct mode: a cell's expected candidates are V * g * this
+  /// (f^2 / d, see core/opacity_density.hpp); the total is capped at budget.
+  double candidatesPerBoundVolume = 0.0;
+  std::uint64_t particleBudget = 0;
   int classification = kPost;
   int threads = 0;
   bool gaussian = false;
-  const std::vector<Rgba>* tfTable = nullptr;  // host memory
+  /// The TF table in host memory: the caller's, or (opacity-correct mode) a
+  /// copy with opacities clamped to kMaxCorrectOpacity.
+  const std::vector<Rgba>* tfTable = nullptr;
+  std::shared_ptr<const std::vector<Rgba>> ownTable;
   float tfRangeMin = 0.0f;
   float tfRangeMax = 1.0f;
   ProjectionView projection{};

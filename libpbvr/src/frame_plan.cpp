@@ -1,6 +1,8 @@
 #include "frame_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "pbvr/error.hpp"
@@ -69,10 +71,21 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   plan.threads = settings.threads;
   plan.gaussian = settings.gaussian;
   plan.tfTable = &tf.table();
+  plan.particleBudget = settings.particleBudget;
+  if (settings.density == DensityModel::OpacityCorrect) {
+    plan.density = kOpacityDensity;
+    auto clamped = std::make_shared<std::vector<Rgba>>(tf.table());
+    for (Rgba& entry : *clamped) entry.a = std::min(entry.a, kMaxCorrectOpacity);
+    plan.ownTable = clamped;
+    plan.tfTable = clamped.get();
+  }
   plan.tfRangeMin = tfMin;
   plan.tfRangeMax = tfMax;
   plan.projection = makeProjection(camera, settings.width * settings.subpixelLevel,
                                    settings.height * settings.subpixelLevel);
+
+  const double focal = plan.projection.focal;
+  plan.candidatesPerBoundVolume = focal * focal / settings.unitDistance;
 
   SuperimposeView& s = plan.superimpose;
   s.width = settings.width;

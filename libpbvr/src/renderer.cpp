@@ -79,6 +79,7 @@ void Renderer::render(const Scene& scene, const TransferFunction& tf, const Came
   frame.stats.backend = std::string(backendName(backend_->kind()));
   frame.stats.cells = scene.cellCount();
   frame.stats.cellsSkipped = scene.check().degenerateCells;
+  frame.stats.density = settings.density == DensityModel::OpacityCorrect ? "opacity" : "paper";
   frame.image.width = settings.width;
   frame.image.height = settings.height;
   try {

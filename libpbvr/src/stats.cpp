@@ -100,6 +100,10 @@ std::string FrameStats::toJson() const {
   appendMember(out, "device", device);
   appendMember(out, "cells", cells);
   appendMember(out, "cells_skipped", cellsSkipped);
+  appendMember(out, "density", density);
+  appendMember(out, "expected_candidates", expectedCandidates);
+  appendMember(out, "density_scale", densityScale);
+  out += budgetCapped() ? "\"budget_capped\":true," : "\"budget_capped\":false,";
   appendMember(out, "particles_generated", particlesGenerated);
   appendMember(out, "particles_emitted", particlesEmitted);
   appendMember(out, "particles_projected", particlesProjected);

@@ -43,6 +43,8 @@ struct Camera {
   /// direction, fov is not in (0, 180), orthoHeight <= 0, or not 0 < near < far.
   void validate() const;
 
+  bool operator==(const Camera&) const = default;
+
   /// A camera on a sphere around `target`: azimuth about +y from +z towards +x,
   /// elevation above the xz-plane, both in degrees; near/far are set to enclose
   /// a sphere of radius `sceneRadius` around target.

@@ -8,6 +8,7 @@
 #include "pbvr/image_metrics.hpp"
 #include "pbvr/io.hpp"
 #include "pbvr/mesh.hpp"
+#include "pbvr/progressive.hpp"
 #include "pbvr/reference.hpp"
 #include "pbvr/render_settings.hpp"
 #include "pbvr/renderer.hpp"

@@ -78,6 +78,8 @@ struct RenderSettings {
   /// level outside 1..16, a budget above kMaxParticleBudget, a thread count
   /// outside 0..kMaxThreads, a non-finite background or depth strength outside [0, 1].
   void validate() const;
+
+  bool operator==(const RenderSettings&) const = default;
 };
 
 }  // namespace pbvr

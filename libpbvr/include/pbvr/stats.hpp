@@ -13,6 +13,15 @@ struct FrameStats {
   std::string device;   // CPU thread count or GPU name
   std::int64_t cells = 0;
   std::int64_t cellsSkipped = 0;  // degenerate cells (no particles)
+  /// "paper" or "opacity" (RenderSettings::density).
+  std::string density = "paper";
+  /// Expected candidates of the frame: p_max in paper mode; in opacity-correct
+  /// mode what the density asks for, before the budget caps it.
+  double expectedCandidates = 0.0;
+  /// Opacity-correct mode: the factor the budget scaled the density by (1 when
+  /// it did not bind; then the expected image is exact).
+  double densityScale = 1.0;
+  bool budgetCapped() const { return densityScale < 1.0; }
   std::uint64_t particlesGenerated = 0;
   std::uint64_t particlesEmitted = 0;    // kept by the opacity test
   std::uint64_t particlesProjected = 0;  // emitted and inside the view

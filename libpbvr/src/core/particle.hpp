@@ -10,6 +10,7 @@
 #include "core/bits.hpp"
 #include "core/hd.hpp"
 #include "core/key.hpp"
+#include "core/opacity_density.hpp"
 #include "core/projection.hpp"
 #include "core/rng.hpp"
 #include "core/tet_sampling.hpp"
@@ -29,6 +30,7 @@ struct SceneView {
   const std::int32_t* tets;  // 4 per cell
   const float* scalar;       // per point
   const Rgba* vertexColor;   // per point, TF applied (pre-classification only)
+  const double* cellBound;   // per cell, opacity-correct mode only (cellDensityBound)
   std::int64_t cellCount;
 };
 
@@ -38,6 +40,7 @@ struct ParticleFrame {
   TfView tf;
   ProjectionView projection;
   int classification;  // ClassificationMode
+  int density;         // DensityMode
 };
 
 /// A cell's corners, loaded once for all of its particles.
@@ -45,10 +48,13 @@ struct CellData {
   float x[4], y[4], z[4];
   float scalar[4];
   Rgba color[4];  // pre-classification only
+  double bound;   // opacity-correct mode only
 };
 
-PBVR_HD inline CellData loadCell(const SceneView& scene, std::int64_t cell, int classification) {
+PBVR_HD inline CellData loadCell(const SceneView& scene, std::int64_t cell, int classification,
+                                 int density) {
   CellData data;
+  data.bound = density == kOpacityDensity ? scene.cellBound[cell] : 0.0;
   for (int corner = 0; corner < 4; ++corner) {
     const std::int32_t point = scene.tets[4 * cell + corner];
     data.x[corner] = scene.px[point];
@@ -71,9 +77,36 @@ struct ParticleResult {
   std::uint64_t key;
 };
 
+/// The largest opacity a particle of the cell can have: the TF's maximum over
+/// the cell's scalar range, or (pre-classification) the largest corner opacity.
+PBVR_HD inline float cellMaxOpacity(const CellData& cell, const TfView& tf, int classification) {
+  if (classification == kPre) {
+    float best = cell.color[0].a;
+    for (int k = 1; k < 4; ++k) best = cell.color[k].a > best ? cell.color[k].a : best;
+    return best;
+  }
+  float lo = cell.scalar[0], hi = cell.scalar[0];
+  for (int k = 1; k < 4; ++k) {
+    lo = cell.scalar[k] < lo ? cell.scalar[k] : lo;
+    hi = cell.scalar[k] > hi ? cell.scalar[k] : hi;
+  }
+  return maxTfOpacity(tf, lo, hi);
+}
+
+/// Opacity-correct mode: the cell's density bound g (0 when it is outside the
+/// view or its scalar range is transparent: it then gets no candidates).
+PBVR_HD inline double opacityCellBound(const SceneView& scene, std::int64_t cell,
+                                       const ParticleFrame& frame) {
+  const CellData data = loadCell(scene, cell, frame.classification, kPaperDensity);
+  const CellInView corners = cellInView(frame.projection, data.x, data.y, data.z);
+  return cellDensityBound(frame.projection, corners,
+                          cellMaxOpacity(data, frame.tf, frame.classification));
+}
+
 /// Particle `index` of `cell`: position by Glassner's fold, scalar by
 /// barycentric interpolation (seed, Eq. 8), emission by rejection against the
-/// opacity, then projection.
+/// opacity (paper mode) or thinning to the opacity-correct density (which
+/// needs the depth, so it projects first), then projection.
 PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const ParticleFrame& frame,
                                              std::uint64_t cellId, std::uint64_t index) {
   const RandomWords r = randomWords(frame.seed, cellId, index, RandomPurpose::Particle);
@@ -96,11 +129,23 @@ PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const Particl
   }
 
   ParticleResult result{false, false, 0, kEmptyKey};
-  if (!(unitOpenFloat(r.w[3]) < alpha)) return result;
-  result.emitted = true;
+  const float u = unitOpenFloat(r.w[3]);
   const float px = weigh(w, cell.x), py = weigh(w, cell.y), pz = weigh(w, cell.z);
-  const Projected p = projectPoint(frame.projection, px, py, pz);
-  if (!p.inView) return result;
+  Projected p;
+  if (frame.density == kOpacityDensity) {
+    p = projectPoint(frame.projection, px, py, pz);
+    if (!p.inView) return result;
+    const float dx = px - frame.projection.eye[0], dy = py - frame.projection.eye[1],
+                dz = pz - frame.projection.eye[2];
+    const float distance = ::sqrtf(dx * dx + dy * dy + dz * dz);
+    if (!keepCandidate(frame.projection, cell.bound, alpha, p.depth, distance, u)) return result;
+    result.emitted = true;
+  } else {
+    if (!(u < alpha)) return result;
+    result.emitted = true;
+    p = projectPoint(frame.projection, px, py, pz);
+    if (!p.inView) return result;
+  }
   result.inView = true;
   result.subpixel = p.subpixel;
   result.key = makeKey(p.depth, payload);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <vector>
@@ -62,15 +63,6 @@ class CpuBackend final : public Backend {
     const std::int64_t cells = scene.cellCount();
     const TfView tf = plan.tfView(plan.tfTable->data());
 
-    counts_.resize(static_cast<std::size_t>(cells));
-    const double* volume = scene.cellVolume().data();
-    parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
-      for (std::int64_t c = begin; c < end; ++c)
-        counts_[c] = cellParticleCount(volume[c] * plan.particlesPerVolume, plan.seed,
-                                       static_cast<std::uint64_t>(c));
-    });
-    timer.lap("budget");
-
     if (plan.classification == kPre) {
       vertexColor_.resize(scene.scalar().size());
       parallelFor(threads, scene.pointCount(), 16384, [&](std::int64_t begin, std::int64_t end) {
@@ -79,6 +71,15 @@ class CpuBackend final : public Backend {
       });
       timer.lap("classify");
     }
+
+    const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
+                                      plan.density};
+    counts_.resize(static_cast<std::size_t>(cells));
+    if (plan.density == kOpacityDensity)
+      opacityBudget(scene, plan, particleFrame, threads, frame.stats);
+    else
+      paperBudget(scene, plan, threads, frame.stats);
+    timer.lap("budget");
 
     const std::uint64_t subpixels = plan.subpixelCount();
     if (subpixels > keyCapacity_) {
@@ -114,15 +115,14 @@ class CpuBackend final : public Backend {
 
     const SceneView view{scene.px().data(),   scene.py().data(),     scene.pz().data(),
                          scene.tets().data(), scene.scalar().data(), vertexColor_.data(),
-                         scene.cellCount()};
-    const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification};
+                         cellBound_.data(),   scene.cellCount()};
     std::atomic<std::uint64_t> generated{0}, emitted{0}, projected{0};
     parallelFor(threads, cells, 256, [&](std::int64_t begin, std::int64_t end) {
       std::uint64_t localGenerated = 0, localEmitted = 0, localProjected = 0;
       for (std::int64_t c = begin; c < end; ++c) {
         const std::uint64_t count = counts_[c];
         if (count == 0) continue;
-        const CellData cell = loadCell(view, c, plan.classification);
+        const CellData cell = loadCell(view, c, plan.classification, plan.density);
         for (std::uint64_t k = 0; k < count; ++k) {
           const ParticleResult p =
               sampleParticle(cell, particleFrame, static_cast<std::uint64_t>(c), k);
@@ -167,8 +167,53 @@ class CpuBackend final : public Backend {
   }
 
  private:
+  void paperBudget(const Scene& scene, const FramePlan& plan, int threads, FrameStats& stats) {
+    const double* volume = scene.cellVolume().data();
+    parallelFor(threads, scene.cellCount(), 4096, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t c = begin; c < end; ++c)
+        counts_[c] = cellParticleCount(volume[c] * plan.particlesPerVolume, plan.seed,
+                                       static_cast<std::uint64_t>(c));
+    });
+    stats.expectedCandidates = static_cast<double>(plan.particleBudget);
+  }
+
+  // Bounds, their exact fixed-point sum (so the budget scale does not depend
+  // on the thread count), then Poisson counts.
+  void opacityBudget(const Scene& scene, const FramePlan& plan, const ParticleFrame& particleFrame,
+                     int threads, FrameStats& stats) {
+    const std::int64_t cells = scene.cellCount();
+    cellBound_.resize(static_cast<std::size_t>(cells));
+    const SceneView view{
+        scene.px().data(),     scene.py().data(),   scene.pz().data(), scene.tets().data(),
+        scene.scalar().data(), vertexColor_.data(), nullptr,           cells};
+    const double* volume = scene.cellVolume().data();
+    std::mutex sumMutex;
+    Sum128 sum;
+    parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
+      Sum128 local;
+      for (std::int64_t c = begin; c < end; ++c) {
+        const double bound = volume[c] > 0.0 ? opacityCellBound(view, c, particleFrame) : 0.0;
+        cellBound_[c] = bound;
+        local.add(fixedMean(opacityCellMean(volume[c], bound, plan.candidatesPerBoundVolume)));
+      }
+      const std::lock_guard<std::mutex> lock(sumMutex);
+      sum.add(local);
+    });
+    const double total = fixedTotal(sum.hi, sum.lo);
+    const double scale = budgetScale(total, plan.particleBudget);
+    parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t c = begin; c < end; ++c)
+        counts_[c] = poissonCount(
+            opacityCellMean(volume[c], cellBound_[c], plan.candidatesPerBoundVolume) * scale,
+            plan.seed, static_cast<std::uint64_t>(c));
+    });
+    stats.expectedCandidates = total;
+    stats.densityScale = scale;
+  }
+
   // Kept between frames so that a steady stream of frames does not reallocate.
   std::vector<std::uint64_t> counts_;
+  std::vector<double> cellBound_;
   std::vector<Rgba> vertexColor_;
   std::unique_ptr<std::uint64_t[]> keys_;
   std::uint64_t keyCapacity_ = 0;

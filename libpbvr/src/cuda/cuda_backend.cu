@@ -40,6 +40,37 @@ __global__ void budgetKernel(const double* volume, double particlesPerVolume, st
         cellParticleCount(volume[c] * particlesPerVolume, seed, static_cast<std::uint64_t>(c));
 }
 
+/// Opacity-correct mode, first pass: each cell's density bound, and the exact
+/// fixed-point sum of the cell means (sum[0] = high word, sum[1] = low word).
+__global__ void boundKernel(SceneView scene, ParticleFrame frame, const double* volume,
+                            double candidatesPerBoundVolume, double* bound,
+                            unsigned long long* sum) {
+  Sum128 local;
+  for (std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
+       c < scene.cellCount; c += static_cast<std::int64_t>(gridDim.x) * blockDim.x) {
+    const double b = volume[c] > 0.0 ? opacityCellBound(scene, c, frame) : 0.0;
+    bound[c] = b;
+    local.add(fixedMean(opacityCellMean(volume[c], b, candidatesPerBoundVolume)));
+  }
+  if (local.lo != 0) {
+    const unsigned long long before = atomicAdd(&sum[1], local.lo);
+    if (before + local.lo < before) atomicAdd(&sum[0], 1ull);
+  }
+  if (local.hi != 0) atomicAdd(&sum[0], local.hi);
+}
+
+/// Opacity-correct mode, second pass: Poisson counts at the scaled means.
+__global__ void opacityCountKernel(const double* volume, const double* bound,
+                                   double candidatesPerBoundVolume, const unsigned long long* sum,
+                                   std::uint64_t budget, std::uint64_t seed, std::int64_t cells,
+                                   std::uint64_t* counts) {
+  const double scale = budgetScale(fixedTotal(sum[0], sum[1]), budget);
+  for (std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; c < cells;
+       c += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
+    counts[c] = poissonCount(opacityCellMean(volume[c], bound[c], candidatesPerBoundVolume) * scale,
+                             seed, static_cast<std::uint64_t>(c));
+}
+
 __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t points, Rgba* color) {
   for (std::int64_t p = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
        p < points; p += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
@@ -87,7 +118,7 @@ __global__ void generateKernel(SceneView scene, ParticleFrame frame, const std::
     const std::uint64_t particle = base + threadIdx.x;
     if (particle < total) {
       const std::int64_t cell = findCell(offsets, blockCells[0], blockCells[1], particle);
-      const CellData data = loadCell(scene, cell, frame.classification);
+      const CellData data = loadCell(scene, cell, frame.classification, frame.density);
       const ParticleResult p =
           sampleParticle(data, frame, static_cast<std::uint64_t>(cell), particle - offsets[cell]);
       emitted += p.emitted;
@@ -183,8 +214,31 @@ class CudaBackend final : public Backend {
     const TfView tf = plan.tfView(tf_.data());
     const int gridCells = blocksFor(cells);
 
-    budgetKernel<<<gridCells, kBlock, 0, stream_>>>(volume_.data(), plan.particlesPerVolume,
-                                                    plan.seed, cells, counts_.data());
+    if (plan.classification == kPre) {
+      classifyKernel<<<blocksFor(points), kBlock, 0, stream_>>>(tf, scalar_.data(), points,
+                                                                vertexColor_.data());
+      PBVR_CUDA_CHECK(cudaGetLastError());
+      mark("classify");
+    }
+
+    const SceneView view{px_.data(),     py_.data(),          pz_.data(),        tets_.data(),
+                         scalar_.data(), vertexColor_.data(), cellBound_.data(), cells};
+    const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
+                                      plan.density};
+    // counters_: emitted, projected, and the opacity mode's 128-bit mean sum.
+    PBVR_CUDA_CHECK(cudaMemsetAsync(counters_.data(), 0, 4 * sizeof(unsigned long long), stream_));
+    if (plan.density == kOpacityDensity) {
+      boundKernel<<<gridCells, kBlock, 0, stream_>>>(view, particleFrame, volume_.data(),
+                                                     plan.candidatesPerBoundVolume,
+                                                     cellBound_.data(), counters_.data() + 2);
+      PBVR_CUDA_CHECK(cudaGetLastError());
+      opacityCountKernel<<<gridCells, kBlock, 0, stream_>>>(
+          volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume, counters_.data() + 2,
+          plan.particleBudget, plan.seed, cells, counts_.data());
+    } else {
+      budgetKernel<<<gridCells, kBlock, 0, stream_>>>(volume_.data(), plan.particlesPerVolume,
+                                                      plan.seed, cells, counts_.data());
+    }
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("budget");
 
@@ -194,22 +248,11 @@ class CudaBackend final : public Backend {
                                                   offsets_.data() + 1, cells, stream_));
     mark("scan");
 
-    if (plan.classification == kPre) {
-      classifyKernel<<<blocksFor(points), kBlock, 0, stream_>>>(tf, scalar_.data(), points,
-                                                                vertexColor_.data());
-      PBVR_CUDA_CHECK(cudaGetLastError());
-      mark("classify");
-    }
-
     PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
                                     plan.subpixelCount() * sizeof(std::uint64_t),
                                     stream_));  // all bits set = kEmptyKey
-    PBVR_CUDA_CHECK(cudaMemsetAsync(counters_.data(), 0, 2 * sizeof(unsigned long long), stream_));
     mark("clear");
 
-    const SceneView view{px_.data(),     py_.data(),          pz_.data(), tets_.data(),
-                         scalar_.data(), vertexColor_.data(), cells};
-    const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification};
     generateKernel<<<persistentBlocks(), kBlock, 0, stream_>>>(view, particleFrame, offsets_.data(),
                                                                keys_.data(), counters_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -232,10 +275,10 @@ class CudaBackend final : public Backend {
 
     PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_, image_.data(), pixels * sizeof(Rgba),
                                     cudaMemcpyDeviceToHost, stream_));
-    std::uint64_t totals[3];  // generated, emitted, projected
+    std::uint64_t totals[5];  // generated, emitted, projected, mean sum (high, low)
     PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[0], offsets_.data() + cells, sizeof(std::uint64_t),
                                     cudaMemcpyDeviceToHost, stream_));
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[1], counters_.data(), 2 * sizeof(unsigned long long),
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[1], counters_.data(), 4 * sizeof(unsigned long long),
                                     cudaMemcpyDeviceToHost, stream_));
     mark("download");
     PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_));
@@ -260,6 +303,12 @@ class CudaBackend final : public Backend {
     frame.stats.particlesGenerated = totals[0];
     frame.stats.particlesEmitted = totals[1];
     frame.stats.particlesProjected = totals[2];
+    if (plan.density == kOpacityDensity) {
+      frame.stats.expectedCandidates = fixedTotal(totals[3], totals[4]);
+      frame.stats.densityScale = budgetScale(frame.stats.expectedCandidates, plan.particleBudget);
+    } else {
+      frame.stats.expectedCandidates = static_cast<double>(plan.particleBudget);
+    }
   }
 
  private:
@@ -292,7 +341,8 @@ class CudaBackend final : public Backend {
                          scanTemp_.growthBytes(scanBytes) + image_.growthBytes(pixels) +
                          (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
                          (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
-                         tf_.growthBytes(plan.tfTable->size());
+                         tf_.growthBytes(plan.tfTable->size()) +
+                         (plan.density == kOpacityDensity ? cellBound_.growthBytes(cells) : 0);
     if (upload)
       needed +=
           4 * sizeof(float) * points + 4 * sizeof(std::int32_t) * cells + sizeof(double) * cells;
@@ -315,7 +365,8 @@ class CudaBackend final : public Backend {
     image_.reserve(pixels);
     if (plan.gaussian) unfiltered_.reserve(pixels);
     if (plan.classification == kPre) vertexColor_.reserve(points);
-    counters_.reserve(2);
+    counters_.reserve(4);
+    if (plan.density == kOpacityDensity) cellBound_.reserve(cells);
     if (pixels > hostPixels_) {
       if (hostImage_ != nullptr) PBVR_CUDA_CHECK(cudaFreeHost(hostImage_));
       hostImage_ = nullptr;
@@ -337,7 +388,7 @@ class CudaBackend final : public Backend {
   std::uint64_t uploadedScene_ = 0;
   DeviceBuffer<float> px_, py_, pz_, scalar_;
   DeviceBuffer<std::int32_t> tets_;
-  DeviceBuffer<double> volume_;
+  DeviceBuffer<double> volume_, cellBound_;
   DeviceBuffer<Rgba> tf_, vertexColor_, image_, unfiltered_;
   DeviceBuffer<std::uint64_t> counts_, offsets_, keys_;
   DeviceBuffer<unsigned char> scanTemp_;

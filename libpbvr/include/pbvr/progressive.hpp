@@ -1,0 +1,61 @@
+// pbvr: progressive frames.
+//
+// PBVR images are noisy; frames with fresh seeds average towards the expected
+// image (ARCHITECTURE.md, decision 6: the error falls as 1/sqrt(frames * l^2)).
+// ProgressiveRenderer renders one more frame per call and keeps the running
+// mean in double precision. Frame k of a run uses seed `settings.seed + k`
+// (the seed at the run's start). Any change of the scene (another Scene
+// object), the TF (table or range), the camera or a setting other than the
+// seed and the thread count restarts the run.
+#pragma once
+
+#include <vector>
+
+#include "pbvr/camera.hpp"
+#include "pbvr/image.hpp"
+#include "pbvr/render_settings.hpp"
+#include "pbvr/renderer.hpp"
+#include "pbvr/scene.hpp"
+#include "pbvr/stats.hpp"
+#include "pbvr/transfer_function.hpp"
+
+namespace pbvr {
+
+class ProgressiveRenderer {
+ public:
+  explicit ProgressiveRenderer(BackendKind kind = BackendKind::Auto);
+
+  /// Renders the next frame and returns the mean of the run so far. Throws as
+  /// Renderer::render does; on an error the run so far is kept unchanged.
+  const Image& renderNext(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                          const RenderSettings& settings);
+
+  /// Frames averaged in the current run (0 after construction or reset()).
+  int frameCount() const { return frames_; }
+  /// The mean of the run (empty before the first frame).
+  const Image& average() const { return average_; }
+  /// The statistics of the last frame rendered.
+  const FrameStats& lastStats() const { return frame_.stats; }
+  /// Starts a new run with the next call.
+  void reset();
+
+  Renderer& renderer() { return renderer_; }
+
+ private:
+  bool sameInputs(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                  const RenderSettings& settings) const;
+
+  Renderer renderer_;
+  Frame frame_;
+  std::vector<double> sum_;  // RGBA per pixel
+  Image average_;
+  int frames_ = 0;
+  // The inputs of the current run.
+  std::uint64_t sceneId_ = 0;
+  std::vector<Rgba> tfTable_;
+  float tfMin_ = 0.0f, tfMax_ = 0.0f;
+  Camera camera_;
+  RenderSettings settings_;
+};
+
+}  // namespace pbvr

@@ -1,0 +1,60 @@
+#include "pbvr/progressive.hpp"
+
+#include <algorithm>
+
+namespace pbvr {
+
+ProgressiveRenderer::ProgressiveRenderer(BackendKind kind) : renderer_(kind) {}
+
+void ProgressiveRenderer::reset() {
+  frames_ = 0;
+}
+
+bool ProgressiveRenderer::sameInputs(const Scene& scene, const TransferFunction& tf,
+                                     const Camera& camera, const RenderSettings& settings) const {
+  RenderSettings comparable = settings;
+  comparable.seed = settings_.seed;
+  comparable.threads = settings_.threads;
+  return frames_ > 0 && scene.id() == sceneId_ && tf.rangeMin() == tfMin_ &&
+         tf.rangeMax() == tfMax_ && tf.table() == tfTable_ && camera == camera_ &&
+         comparable == settings_;
+}
+
+const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferFunction& tf,
+                                             const Camera& camera, const RenderSettings& settings) {
+  const bool restart = !sameInputs(scene, tf, camera, settings);
+  RenderSettings frameSettings = restart ? settings : settings_;
+  frameSettings.threads = settings.threads;
+  frameSettings.seed = (restart ? settings.seed : settings_.seed) +
+                       static_cast<std::uint64_t>(restart ? 0 : frames_);
+  // Render first: if it throws, the run so far stays as it was.
+  renderer_.render(scene, tf, camera, frameSettings, frame_);
+
+  const std::size_t pixels = frame_.image.pixels.size();
+  if (restart) {
+    frames_ = 0;
+    sum_.assign(4 * pixels, 0.0);
+    average_ = Image(frame_.image.width, frame_.image.height);
+    sceneId_ = scene.id();
+    tfTable_ = tf.table();
+    tfMin_ = tf.rangeMin();
+    tfMax_ = tf.rangeMax();
+    camera_ = camera;
+    settings_ = settings;
+  }
+  ++frames_;
+  const double inverse = 1.0 / frames_;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const Rgba& p = frame_.image.pixels[i];
+    double* s = &sum_[4 * i];
+    s[0] += p.r;
+    s[1] += p.g;
+    s[2] += p.b;
+    s[3] += p.a;
+    average_.pixels[i] = {static_cast<float>(s[0] * inverse), static_cast<float>(s[1] * inverse),
+                          static_cast<float>(s[2] * inverse), static_cast<float>(s[3] * inverse)};
+  }
+  return average_;
+}
+
+}  // namespace pbvr
