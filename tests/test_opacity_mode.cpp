@@ -3,8 +3,14 @@
 // hidden cells, and the budget cap.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
+
+#include "core/opacity_density.hpp"
+#include "core/tet_sampling.hpp"
+#include "frame_plan.hpp"
 
 #include "pbvr/camera.hpp"
 #include "pbvr/mesh_generators.hpp"
@@ -158,6 +164,63 @@ TEST_P(OpacityMode, TheBudgetCapsTheCandidatesAndTheStatsSaySo) {
 }
 
 PBVR_INSTANTIATE_FOR_BACKENDS(OpacityMode);
+
+// The thinning is exact only if no candidate's density exceeds its cell's
+// bound g: random cells near and far, inside and across the view, checked at
+// many points each.
+TEST(OpacityBound, NoCandidateInTheViewExceedsItsCellsBound) {
+  std::mt19937 generator(3);
+  std::uniform_real_distribution<float> coordinate(-3.0f, 3.0f), unit(0.0f, 1.0f);
+  const TransferFunction tf = TransferFunction::preset("viridis", 0.9f);
+  const detail::TfView tfView =
+      detail::makeTfView(tf.table().data(), static_cast<int>(tf.table().size()), 0.0f, 1.0f);
+  Camera camera;
+  camera.eye = {0.3, -0.2, 4.0};
+  camera.fovYDegrees = 50.0;
+  camera.nearPlane = 0.2;
+  camera.farPlane = 9.0;
+  int tested = 0, cellsInView = 0;
+  for (const Projection projection : {Projection::Perspective, Projection::Orthographic}) {
+    camera.projection = projection;
+    const detail::ProjectionView view = detail::makeProjection(camera, 300, 200);
+    for (int cell = 0; cell < 300; ++cell) {
+      float x[4], y[4], z[4], s[4];
+      for (int k = 0; k < 4; ++k) {
+        x[k] = coordinate(generator);
+        y[k] = coordinate(generator);
+        z[k] = coordinate(generator) + 0.5f;
+        s[k] = unit(generator);
+      }
+      float lo = *std::min_element(s, s + 4), hi = *std::max_element(s, s + 4);
+      const detail::CellInView corners = detail::cellInView(view, x, y, z);
+      const double bound =
+          detail::cellDensityBound(view, corners, detail::maxTfOpacity(tfView, lo, hi));
+      cellsInView += bound > 0.0;
+      for (int i = 0; i < 400; ++i) {
+        const detail::Barycentric w =
+            detail::glassnerFold(unit(generator), unit(generator), unit(generator));
+        const float px = w.w0 * x[0] + w.w1 * x[1] + w.w2 * x[2] + w.w3 * x[3];
+        const float py = w.w0 * y[0] + w.w1 * y[1] + w.w2 * y[2] + w.w3 * y[3];
+        const float pz = w.w0 * z[0] + w.w1 * z[1] + w.w2 * z[2] + w.w3 * z[3];
+        const float scalar = w.w0 * s[0] + w.w1 * s[1] + w.w2 * s[2] + w.w3 * s[3];
+        const detail::Projected p = detail::projectPoint(view, px, py, pz);
+        if (!p.inView) continue;
+        ++tested;
+        const float dx = px - view.eye[0], dy = py - view.eye[1], dz = pz - view.eye[2];
+        const float distance = std::sqrt(dx * dx + dy * dy + dz * dz);
+        // u just below 1: kept only if the density reaches the bound.
+        const double alpha = detail::lookupTf(tfView, scalar).a;
+        const double weight =
+            view.orthographic ? 1.0 : distance / (double(p.depth) * p.depth * p.depth);
+        ASSERT_GT(bound, 0.0) << "a visible point in a culled cell " << cell;
+        ASSERT_LE(detail::unitExtinction(static_cast<float>(alpha)) * weight, bound)
+            << "cell " << cell << " point " << i;
+      }
+    }
+  }
+  EXPECT_GT(tested, 10000);
+  EXPECT_GT(cellsInView, 100);
+}
 
 }  // namespace
 }  // namespace pbvr
