@@ -19,6 +19,7 @@ add_library(pbvr STATIC
   src/io/pbvr_mesh_format.cpp
   src/io/png_writer.cpp
   src/io/read_mesh.cpp
+  src/reference/ray_integrator.cpp
 )
 add_library(pbvr::pbvr ALIAS pbvr)
 target_include_directories(pbvr
