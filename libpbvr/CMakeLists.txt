@@ -20,6 +20,8 @@ add_library(pbvr STATIC
   src/io/png_writer.cpp
   src/io/read_mesh.cpp
   src/reference/ray_integrator.cpp
+  src/reference/reference_renderer.cpp
+  src/reference/screen_bins.cpp
 )
 add_library(pbvr::pbvr ALIAS pbvr)
 target_include_directories(pbvr

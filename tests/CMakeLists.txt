@@ -15,6 +15,7 @@ add_executable(pbvr_tests
   test_mesh_validation.cpp
   test_png.cpp
   test_projection.cpp
+  test_reference.cpp
   test_reference_integrator.cpp
   test_render.cpp
   test_render_cpu_vs_cuda.cpp
