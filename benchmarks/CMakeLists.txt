@@ -7,6 +7,13 @@ target_compile_options(bench_render PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(bench_render PRIVATE
   PBVR_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
+# A reference frame takes seconds to minutes: a plain program, run once per case.
+add_executable(bench_reference bench_reference.cpp)
+target_link_libraries(bench_reference PRIVATE pbvr)
+target_compile_options(bench_reference PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(bench_reference PRIVATE
+  PBVR_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
 # Debian ships Google Benchmark only as a shared library, and the GPU machine has no
 # copy of it: put the library next to the executable, under the name the loader looks
 # for (its SONAME), and let the executable search its own folder first.
