@@ -19,6 +19,8 @@ add_executable(pbvr_tests
   test_poisson.cpp
   test_progressive.cpp
   test_projection.cpp
+  test_reference.cpp
+  test_reference_integrator.cpp
   test_render.cpp
   test_render_cpu_vs_cuda.cpp
   test_sampling.cpp
