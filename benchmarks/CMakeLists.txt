@@ -34,3 +34,8 @@ add_custom_command(TARGET bench_render POST_BUILD
           "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${_pbvr_benchmark_soname}"
   COMMENT "Copying ${_pbvr_benchmark_soname} next to bench_render"
   VERBATIM)
+
+# Run time against image error (plain executable: it writes a CSV, see README.md).
+add_executable(bench_error_vs_time error_vs_time.cpp)
+target_link_libraries(bench_error_vs_time PRIVATE pbvr)
+target_compile_options(bench_error_vs_time PRIVATE -Wall -Wextra -Wpedantic)

@@ -26,7 +26,8 @@ set(_cli_options
     --tf --opacity --range
     --particles --subpixel --classification --depth-enhancement --depth-strength --gaussian
     --size --background --seed --backend --threads
-    --azimuth --elevation --distance --eye --target --up --fov --orthographic --near --far)
+    --azimuth --elevation --distance --eye --target --up --fov --orthographic --near --far
+    --density --unit-distance --frames --reference --reference-rays)
 # ctest passes no list through one argument, so the list travels '|'-separated.
 string(REPLACE ";" "|" _cli_options_joined "${_cli_options}")
 add_test(NAME cli.help
@@ -78,6 +79,20 @@ add_test(NAME cli.render_constant_field
          COMMAND ${_cli_exe} ${_cli_dir}/constant_field.pbvm -o ${_cli_dir}/constant.png
                  --size 16x16 --particles 1000 --backend cpu --quiet)
 
+# The opacity-correct mode with progressive frames, written losslessly; then the
+# reference image of the same scene.
+add_test(NAME cli.render_opacity_frames
+         COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/opacity.pfm --size 32x24 --backend cpu
+                 --density opacity --unit-distance 0.5 --opacity 0.5 --particles 1M --frames 3
+                 --stats=-)
+set_tests_properties(cli.render_opacity_frames PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"density\":\"opacity\".*\"budget_capped\":false")
+add_test(NAME cli.render_reference
+         COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/reference.pfm --size 32x24 --density opacity
+                 --unit-distance 0.5 --opacity 0.5 --reference --reference-rays 2)
+set_tests_properties(cli.render_reference PROPERTIES
+                     PASS_REGULAR_EXPRESSION "^pbvr-render: reference, 3072 rays, [0-9]+ segments")
+
 # --- errors: one line on stderr, nothing on stdout, exit 2 (usage) or 1 (run time) ---
 
 function(pbvr_cli_error_test name expected_rc)
@@ -124,6 +139,15 @@ pbvr_cli_error_test(unknown_mesh_format 1 ${_cli_dir}/unknown_suffix.xyz ${_cli_
 pbvr_cli_error_test(unwritable_output 1 ${_cli_spx} ${_cli_out} -o ${_cli_dir}/no/such/dir/x.png)
 pbvr_cli_error_test(unwritable_stats 1
                     ${_cli_spx} ${_cli_out} --stats ${_cli_dir}/no/such/dir/stats.json)
+pbvr_cli_error_test(density 2 ${_cli_spx} ${_cli_out} --density exact)
+pbvr_cli_error_test(unit_distance_zero 2 ${_cli_spx} ${_cli_out} --density opacity --unit-distance 0)
+pbvr_cli_error_test(unit_distance_without_opacity 2 ${_cli_spx} ${_cli_out} --unit-distance 2)
+pbvr_cli_error_test(frames_zero 2 ${_cli_spx} ${_cli_out} --frames 0)
+pbvr_cli_error_test(reference_with_frames 2 ${_cli_spx} ${_cli_out} --reference --frames 2)
+pbvr_cli_error_test(reference_pre 2 ${_cli_spx} ${_cli_out} --reference --classification pre)
+pbvr_cli_error_test(reference_with_stats 2 ${_cli_spx} ${_cli_out} --reference --stats -)
+pbvr_cli_error_test(reference_rays_alone 2 ${_cli_spx} ${_cli_out} --reference-rays 3)
+pbvr_cli_error_test(reference_rays_range 2 ${_cli_spx} ${_cli_out} --reference --reference-rays 0)
 if(NOT PBVR_WITH_CUDA)
   pbvr_cli_error_test(cuda_not_built 1 ${_cli_spx} ${_cli_out} --backend cuda)
 endif()

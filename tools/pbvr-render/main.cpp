@@ -116,30 +116,82 @@ void writeStats(const std::string& path, const pbvr::FrameStats& stats) {
   if (!file) throw pbvr::FileError("cannot write the stats file " + path);
 }
 
+bool hasPfmSuffix(const std::string& path) {
+  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".pfm") == 0;
+}
+
+// .pfm keeps the float RGB exactly (for error measurements); anything else is
+// an 8-bit PNG. RGB is already composited over --background while A is the
+// subpixel coverage; PNG alpha is not premultiplied, so keeping A would make
+// viewers composite the background a second time: the PNG shows what was
+// rendered.
+void writeImage(const std::string& path, pbvr::Image image) {
+  if (hasPfmSuffix(path)) {
+    pbvr::writePfm(path, image);
+    return;
+  }
+  for (pbvr::Rgba& pixel : image.pixels) pixel.a = 1.0f;
+  pbvr::writePng(path, image);
+}
+
+int writeReference(const Options& options, const pbvr::Scene& scene,
+                   const pbvr::TransferFunction& tf, const pbvr::Camera& camera) {
+  pbvr::ReferenceSettings reference;
+  reference.raysPerSide = options.referenceRays;
+  reference.threads = options.settings.threads;
+  reference.seed = options.settings.seed;
+  pbvr::ReferenceStats stats;
+  const pbvr::Image image =
+      pbvr::renderReference(scene, tf, camera, options.settings, reference, &stats);
+  writeImage(options.outputPath, image);
+  if (!options.quiet)
+    std::printf("pbvr-render: reference, %llu rays, %llu segments, %.1f ms -> %s\n",
+                static_cast<unsigned long long>(stats.rays),
+                static_cast<unsigned long long>(stats.segments), stats.ms,
+                options.outputPath.c_str());
+  return 0;
+}
+
 int run(const Options& options) {
   pbvr::TransferFunction tf = loadTransferFunction(options);
-  pbvr::Renderer renderer(options.backend);
   const pbvr::TetMesh mesh = pbvr::readMesh(options.meshPath);
   const pbvr::Scene scene(mesh.view(), chooseField(options, mesh));
   setRange(tf, options, scene);
   const pbvr::Camera camera = makeCamera(options, scene);
 
-  pbvr::Frame frame = renderer.render(scene, tf, camera, options.settings);
-  // RGB is already composited over --background while A is the subpixel
-  // coverage; PNG alpha is not premultiplied, so keeping A would make viewers
-  // composite the background a second time. The file shows what was rendered.
-  for (pbvr::Rgba& pixel : frame.image.pixels) pixel.a = 1.0f;
-  pbvr::writePng(options.outputPath, frame.image);
-  if (!options.statsPath.empty()) writeStats(options.statsPath, frame.stats);
+  if (options.reference) return writeReference(options, scene, tf, camera);
+
+  pbvr::Image image;
+  pbvr::FrameStats stats;
+  if (options.frames > 1) {
+    pbvr::ProgressiveRenderer progressive(options.backend);
+    double totalMs = 0.0;
+    for (int k = 0; k < options.frames; ++k) {
+      progressive.renderNext(scene, tf, camera, options.settings);
+      totalMs += progressive.lastStats().totalMs;
+    }
+    image = progressive.average();
+    stats = progressive.lastStats();
+    stats.totalMs = totalMs;  // every frame; the stages are the last frame's
+  } else {
+    pbvr::Renderer renderer(options.backend);
+    pbvr::Frame frame = renderer.render(scene, tf, camera, options.settings);
+    image = std::move(frame.image);
+    stats = std::move(frame.stats);
+  }
+  writeImage(options.outputPath, image);
+  if (!options.statsPath.empty()) writeStats(options.statsPath, stats);
 
   // The summary would corrupt JSON that goes to stdout, so it yields to it.
   if (!options.quiet && options.statsPath != "-") {
-    const pbvr::FrameStats& s = frame.stats;
-    std::printf("pbvr-render: %s (%s), %lld cells, %llu particles (%llu emitted), %.1f ms -> %s\n",
-                s.backend.c_str(), s.device.c_str(), static_cast<long long>(s.cells),
-                static_cast<unsigned long long>(s.particlesGenerated),
-                static_cast<unsigned long long>(s.particlesEmitted), s.totalMs,
-                options.outputPath.c_str());
+    const pbvr::FrameStats& s = stats;
+    std::printf(
+        "pbvr-render: %s (%s), %lld cells, %llu particles (%llu emitted), %d frame%s, %.1f ms "
+        "-> %s\n",
+        s.backend.c_str(), s.device.c_str(), static_cast<long long>(s.cells),
+        static_cast<unsigned long long>(s.particlesGenerated),
+        static_cast<unsigned long long>(s.particlesEmitted), options.frames,
+        options.frames == 1 ? "" : "s", s.totalMs, options.outputPath.c_str());
   }
   return 0;
 }

@@ -160,8 +160,10 @@ const std::vector<OptionSpec>& optionTable() {
     const std::string tf = "Transfer function";
     const std::string render = "Rendering";
     const std::string camera = "Camera (default: the whole mesh fills the image)";
+    const std::string accuracy = "Density model, progressive frames and the exact reference";
     return std::vector<OptionSpec>{
-        {io, "--output", "-o", "FILE", "PNG file to write (required)",
+        {io, "--output", "-o", "FILE",
+         "image to write: PNG, or .pfm for lossless float RGB (required)",
          [](Options& o, std::string_view option, std::string_view value) {
            requireNonEmpty(option, value, "a file name");
            o.outputPath = value;
@@ -301,6 +303,48 @@ const std::vector<OptionSpec>& optionTable() {
            if (o.settings.threads < 0) throwBadValue(option, value, "a non-negative integer");
          }},
 
+        {accuracy, "--density", "", "paper|opacity",
+         "paper: the seed's p_cell = V/V_grid * p_max, kept with the TF opacity; opacity: the TF "
+         "opacity is reached over --unit-distance and the density follows the view, so the "
+         "expected image is the volume rendering integral (--particles caps it) (default: paper)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           if (value == "paper") {
+             o.settings.density = DensityModel::Paper;
+           } else if (value == "opacity") {
+             o.settings.density = DensityModel::OpacityCorrect;
+           } else {
+             throwBadValue(option, value, "paper or opacity");
+           }
+         }},
+        {accuracy, "--unit-distance", "", "D",
+         "with --density opacity: the world length over which a TF opacity is reached, > 0 "
+         "(default: " +
+             numberText(defaults.unitDistance) + ")",
+         [](Options& o, std::string_view option, std::string_view value) {
+           o.settings.unitDistance = parseDouble(option, value, "a number > 0");
+           o.unitDistanceSet = true;
+           if (!(o.settings.unitDistance > 0.0)) throwBadValue(option, value, "a number > 0");
+         }},
+        {accuracy, "--frames", "", "N",
+         "average N frames with seeds seed, seed+1, ... (default: 1)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           o.frames = parseInteger<int>(option, value, "an integer in 1..1000000");
+           if (o.frames < 1 || o.frames > 1000000)
+             throwBadValue(option, value, "an integer in 1..1000000");
+         }},
+        {accuracy, "--reference", "", "",
+         "write the exact expected image (emission-absorption integral of the chosen density "
+         "model, double precision) for the same mesh, field, TF, camera and size instead of a "
+         "PBVR image; post-classification only (default: off)",
+         [](Options& o, std::string_view, std::string_view) { o.reference = true; }},
+        {accuracy, "--reference-rays", "", "N",
+         "with --reference: N x N stratified rays per pixel, 1..64 (default: 4)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           o.referenceRays = parseInteger<int>(option, value, "an integer in 1..64");
+           if (o.referenceRays < 1 || o.referenceRays > 64)
+             throwBadValue(option, value, "an integer in 1..64");
+         }},
+
         {camera, "--azimuth", "", "DEG",
          "orbit angle about +y, from +z towards +x (default: " +
              numberText(defaultOptions.azimuthDegrees) + ")",
@@ -383,6 +427,17 @@ void checkCombinations(const Options& options, const std::vector<std::string_vie
     }
   } else if (options.up) {
     throw UsageError("--up needs --eye (the orbiting camera keeps +y up)");
+  }
+  if (options.unitDistanceSet && options.settings.density != DensityModel::OpacityCorrect)
+    throw UsageError("--unit-distance applies to --density opacity");
+  if (contains(seen, "--reference-rays") && !options.reference)
+    throw UsageError("--reference-rays applies to --reference");
+  if (options.reference) {
+    if (options.frames > 1) throw UsageError("--frames and --reference exclude each other");
+    if (!options.statsPath.empty())
+      throw UsageError("--stats describes PBVR frames and does not apply to --reference");
+    if (options.settings.classification != Classification::Post)
+      throw UsageError("--reference integrates post-classification only");
   }
   try {
     options.settings.validate();

@@ -55,6 +55,14 @@ struct Options {
   std::optional<double> nearPlane;
   std::optional<double> farPlane;
 
+  /// Frames averaged with consecutive seeds (ProgressiveRenderer), >= 1.
+  int frames = 1;
+  /// Write the exact reference image (renderReference) instead of PBVR's.
+  bool reference = false;
+  /// Reference: rays per pixel = referenceRays^2.
+  int referenceRays = 4;
+  bool unitDistanceSet = false;  // --unit-distance was given (needs --density opacity)
+
   /// Where FrameStats::toJson goes: empty = nowhere, "-" = stdout.
   std::string statsPath;
   bool quiet = false;

@@ -1,0 +1,276 @@
+// pbvr benchmark: run time against image error (see README.md in this folder).
+//
+// For one mesh, TF and view it sweeps the density model (paper, opacity),
+// the subpixel level, the particle budget and the number of progressive
+// frames, and writes one CSV row per (configuration, frame count) with the
+// time spent so far and the error against the exact reference images:
+//  * `rmse` etc. against the opacity-correct reference (the volume rendering
+//    integral for the TF with its unit distance: the image a user wants);
+//  * `own_rmse` etc. against the reference of the configuration's own density
+//    model (for paper mode, its extinction depends on p_max / l^2).
+// References take minutes on a CPU, so they are cached as .pfm files in the
+// cache folder and reused (the GPU machine gets them carried along).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pbvr/pbvr.hpp"
+
+namespace pbvr {
+namespace {
+
+struct Options {
+  std::string mesh, field, label;
+  std::string tf = "rainbow";
+  float opacity = 0.5f;
+  double unitDistance = 0.0;  // 0: 1/20 of the bounding-box diagonal
+  int width = 512, height = 512;
+  double azimuth = 30.0, elevation = 20.0;
+  BackendKind backend = BackendKind::Auto;
+  std::vector<int> levels{1, 2, 4};
+  std::vector<std::uint64_t> budgets{1'000'000, 4'000'000, 16'000'000};
+  int maxFrames = 64;
+  int referenceRays = 4;
+  std::string cacheDir = "error-cache";
+  std::string csv;
+  bool referencesOnly = false;
+};
+
+[[noreturn]] void usage(const std::string& message) {
+  throw InvalidArgumentError(
+      message +
+      "\nusage: bench_error_vs_time --mesh FILE [--field NAME] [--label NAME] [--tf PRESET]"
+      " [--opacity A] [--unit-distance D] [--size WxH] [--azimuth DEG] [--elevation DEG]"
+      " [--backend cpu|cuda|auto] [--levels 1,2,4] [--particles 1000000,4000000]"
+      " [--max-frames N] [--reference-rays N] [--cache-dir DIR] [--csv FILE]"
+      " [--references-only]");
+}
+
+template <typename T>
+std::vector<T> parseList(const std::string& text) {
+  std::vector<T> values;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, ',')) values.push_back(static_cast<T>(std::stod(part)));
+  if (values.empty()) usage("empty list '" + text + "'");
+  return values;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--references-only") {
+      o.referencesOnly = true;
+      continue;
+    }
+    if (i + 1 >= argc) usage("missing value for " + arg);
+    const std::string value = argv[++i];
+    if (arg == "--mesh")
+      o.mesh = value;
+    else if (arg == "--field")
+      o.field = value;
+    else if (arg == "--label")
+      o.label = value;
+    else if (arg == "--tf")
+      o.tf = value;
+    else if (arg == "--opacity")
+      o.opacity = std::stof(value);
+    else if (arg == "--unit-distance")
+      o.unitDistance = std::stod(value);
+    else if (arg == "--size") {
+      if (std::sscanf(value.c_str(), "%dx%d", &o.width, &o.height) != 2) usage("bad --size");
+    } else if (arg == "--azimuth")
+      o.azimuth = std::stod(value);
+    else if (arg == "--elevation")
+      o.elevation = std::stod(value);
+    else if (arg == "--backend")
+      o.backend = parseBackendKind(value);
+    else if (arg == "--levels")
+      o.levels = parseList<int>(value);
+    else if (arg == "--particles")
+      o.budgets = parseList<std::uint64_t>(value);
+    else if (arg == "--max-frames")
+      o.maxFrames = std::stoi(value);
+    else if (arg == "--reference-rays")
+      o.referenceRays = std::stoi(value);
+    else if (arg == "--cache-dir")
+      o.cacheDir = value;
+    else if (arg == "--csv")
+      o.csv = value;
+    else
+      usage("unknown option " + arg);
+  }
+  if (o.mesh.empty()) usage("--mesh is required");
+  if (o.label.empty()) o.label = std::filesystem::path(o.mesh).stem().string();
+  return o;
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Paper mode's extinction is rho * alpha * A_sub * cos, with A_sub ~ 1 / l^2:
+// configurations with the same p_max / l^2 share one reference.
+std::string paperKey(std::uint64_t budget, int level) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g", static_cast<double>(budget) / (level * level));
+  return text;
+}
+
+class References {
+ public:
+  References(const Options& options, const Scene& scene, const TransferFunction& tf,
+             const Camera& camera, const RenderSettings& base)
+      : options_(options), scene_(scene), tf_(tf), camera_(camera), base_(base) {
+    std::filesystem::create_directories(options.cacheDir);
+  }
+
+  const Image& opacity() {
+    RenderSettings settings = base_;
+    settings.density = DensityModel::OpacityCorrect;
+    return get("opacity", settings);
+  }
+  const Image& paper(std::uint64_t budget, int level) {
+    RenderSettings settings = base_;
+    settings.density = DensityModel::Paper;
+    settings.particleBudget = budget;
+    settings.subpixelLevel = level;
+    return get("paper-" + paperKey(budget, level), settings);
+  }
+
+ private:
+  const Image& get(const std::string& key, const RenderSettings& settings) {
+    if (auto it = images_.find(key); it != images_.end()) return it->second;
+    char name[256];
+    std::snprintf(name, sizeof name, "%s-%dx%d-az%g-el%g-d%.6g-%s-r%d.pfm", options_.label.c_str(),
+                  options_.width, options_.height, options_.azimuth, options_.elevation,
+                  settings.unitDistance, key.c_str(), options_.referenceRays);
+    const std::filesystem::path path = std::filesystem::path(options_.cacheDir) / name;
+    if (std::filesystem::exists(path)) {
+      std::cerr << "reference " << key << ": cached " << path.string() << '\n';
+      return images_[key] = readPfm(path.string());
+    }
+    ReferenceSettings reference;
+    reference.raysPerSide = options_.referenceRays;
+    ReferenceStats stats;
+    Image image = renderReference(scene_, tf_, camera_, settings, reference, &stats);
+    std::cerr << "reference " << key << ": " << stats.ms / 1000.0 << " s, " << stats.segments
+              << " segments -> " << path.string() << '\n';
+    writePfm(path.string(), image);
+    return images_[key] = std::move(image);
+  }
+
+  const Options& options_;
+  const Scene& scene_;
+  const TransferFunction& tf_;
+  const Camera& camera_;
+  RenderSettings base_;
+  std::map<std::string, Image> images_;
+};
+
+void run(const Options& o) {
+  const TetMesh mesh = readMesh(o.mesh);
+  const Scene scene(mesh.view(), o.field);
+  TransferFunction tf = TransferFunction::preset(o.tf, o.opacity);
+  tf.setRange(scene.scalarMin(), scene.scalarMax());
+  const Camera camera = Camera::frame(scene.bounds(), static_cast<double>(o.width) / o.height,
+                                      o.azimuth, o.elevation);
+  RenderSettings base;
+  base.width = o.width;
+  base.height = o.height;
+  base.unitDistance = o.unitDistance > 0.0 ? o.unitDistance : scene.bounds().radius() / 10.0;
+
+  References references(o, scene, tf, camera, base);
+  const Image& truth = references.opacity();
+  for (int level : o.levels)
+    for (std::uint64_t budget : o.budgets) references.paper(budget, level);
+  if (o.referencesOnly) return;
+
+  std::ofstream csvFile;
+  if (!o.csv.empty()) csvFile.open(o.csv);
+  const std::string header =
+      "mesh,backend,device,mode,particles,level,frames,frame_ms,total_ms,generated,capped,"
+      "rmse,psnr,bias,max_abs,own_rmse,own_bias";
+  std::cout << header << '\n';
+  if (csvFile) csvFile << header << '\n';
+
+  ProgressiveRenderer progressive(o.backend);
+  auto sweepFrames = [&](const RenderSettings& settings, const std::string& mode,
+                         std::uint64_t budget, const Image& own) {
+    // Warm-up (uploads, allocations), then a fresh run.
+    progressive.renderer().render(scene, tf, camera, settings);
+    progressive.reset();
+    std::vector<double> frameMs;
+    for (int frames = 1; frames <= o.maxFrames; ++frames) {
+      const Image& average = progressive.renderNext(scene, tf, camera, settings);
+      frameMs.push_back(progressive.lastStats().totalMs);
+      if ((frames & (frames - 1)) != 0) continue;  // report powers of two
+      const ImageError e = compareImages(average, truth);
+      const ImageError self = compareImages(average, own);
+      const FrameStats& stats = progressive.lastStats();
+      const double perFrame = median(frameMs);
+      char row[512];
+      std::snprintf(
+          row, sizeof row, "%s,%s,%s,%s,%llu,%d,%d,%.4f,%.4f,%llu,%d,%.6g,%.4f,%.6g,%.6g,%.6g,%.6g",
+          o.label.c_str(), stats.backend.c_str(), stats.device.c_str(), mode.c_str(),
+          static_cast<unsigned long long>(budget), settings.subpixelLevel, frames, perFrame,
+          perFrame * frames, static_cast<unsigned long long>(stats.particlesGenerated),
+          stats.budgetCapped() ? 1 : 0, e.rmse, e.psnr, e.bias, e.maxAbs, self.rmse, self.bias);
+      std::cout << row << std::endl;
+      if (csvFile) csvFile << row << '\n';
+    }
+  };
+
+  for (int level : o.levels) {
+    // Opacity mode: the density follows the TF, the view and l; the budget
+    // only caps it. One uncapped run per level, then the budgets as caps.
+    RenderSettings settings = base;
+    settings.density = DensityModel::OpacityCorrect;
+    settings.subpixelLevel = level;
+    settings.particleBudget = 1ull << 36;
+    sweepFrames(settings, "opacity", 0, truth);
+    for (std::uint64_t budget : o.budgets) {
+      settings.particleBudget = budget;
+      sweepFrames(settings, "opacity", budget, truth);
+    }
+    settings.density = DensityModel::Paper;
+    for (std::uint64_t budget : o.budgets) {
+      settings.particleBudget = budget;
+      sweepFrames(settings, "paper", budget, references.paper(budget, level));
+    }
+  }
+  // Depth enhancement changes the image on purpose: its error is reported
+  // beside the same configuration without it.
+  RenderSettings depth = base;
+  depth.density = DensityModel::OpacityCorrect;
+  depth.subpixelLevel = o.levels.front();
+  depth.particleBudget = 1ull << 36;
+  depth.depthEnhancement = true;
+  sweepFrames(depth, "opacity+depth", 0, truth);
+}
+
+}  // namespace
+}  // namespace pbvr
+
+int main(int argc, char** argv) {
+  try {
+    pbvr::run(pbvr::parse(argc, argv));
+    return 0;
+  } catch (const std::exception& error) {
+    std::cerr << "bench_error_vs_time: error: " << error.what() << '\n';
+    return 1;
+  }
+}
