@@ -32,8 +32,17 @@ if(CMAKE_CUDA_COMPILER)
 endif()
 option(PBVR_WITH_CUDA "Build the CUDA backend" ${_pbvr_cuda_default})
 
-find_package(VTK 9 QUIET COMPONENTS CommonDataModel IOXML IOLegacy)
+# The VTK adapter's readers (XML, legacy, parallel XML, Exodus II); FiltersVerdict
+# only for its tests, which compute cell volumes with VTK's own code. VTK's
+# IOExodus looks for HDF5 with a C test program, hence the C language.
+enable_language(C)
+find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOXML
+             IOLegacy IOParallelXML IOExodus FiltersVerdict)
 option(PBVR_WITH_VTK "Build the VTK adapter (adapters/vtk)" ${VTK_FOUND})
+if(PBVR_WITH_VTK AND NOT VTK_FOUND)
+  message(FATAL_ERROR "PBVR_WITH_VTK is ON but VTK 9 with IOXML, IOLegacy, IOParallelXML, "
+                      "IOExodus and FiltersVerdict was not found (Debian: libvtk9-dev)")
+endif()
 find_package(MPI QUIET COMPONENTS CXX)
 option(PBVR_WITH_MPI "Build distributed compositing (libpbvr/src/mpi)" ${MPI_CXX_FOUND})
 find_package(glfw3 QUIET)
@@ -60,6 +69,9 @@ endif()
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 add_subdirectory(libpbvr)
+if(PBVR_WITH_VTK)
+  add_subdirectory(adapters/vtk)
+endif()
 add_subdirectory(tools/pbvr-render)
 if(PBVR_BUILD_TESTS)
   enable_testing()
@@ -72,8 +84,8 @@ endif()
 foreach(_feature CUDA VTK MPI GUI)
   message(STATUS "pbvr: PBVR_WITH_${_feature} = ${PBVR_WITH_${_feature}}")
 endforeach()
-if(PBVR_WITH_VTK OR PBVR_WITH_MPI OR PBVR_WITH_GUI)
-  message(STATUS "pbvr: the VTK adapter, MPI compositing and the GUI arrive with later issues; "
+if(PBVR_WITH_MPI OR PBVR_WITH_GUI)
+  message(STATUS "pbvr: MPI compositing and the GUI arrive with later issues; "
                  "these options only record what was found for now")
 endif()
 

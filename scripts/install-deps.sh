@@ -7,5 +7,5 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
-  cmake ninja-build g++ make libgtest-dev libbenchmark-dev librandom123-dev zlib1g-dev \
+  cmake ninja-build g++ make libgtest-dev libbenchmark-dev librandom123-dev zlib1g-dev libvtk9-dev \
   clang-format >/dev/null

@@ -1,0 +1,26 @@
+# The VTK adapter: the only part of pbvr that includes VTK headers.
+add_library(pbvr_vtk STATIC
+  src/array_info.cpp
+  src/blocks.cpp
+  src/cell_split.cpp
+  src/convert.cpp
+  src/field_selector.cpp
+  src/read_vtk_file.cpp
+  src/vtk_messages.cpp
+  src/write_vtu.cpp
+)
+add_library(pbvr::vtk ALIAS pbvr_vtk)
+target_include_directories(pbvr_vtk
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(pbvr_vtk PRIVATE -Wall -Wextra -Wpedantic)
+# The public header holds a vtkSmartPointer and names vtkDataObject.
+target_link_libraries(pbvr_vtk
+  PUBLIC pbvr VTK::CommonCore VTK::CommonDataModel
+  PRIVATE VTK::CommonExecutionModel VTK::IOXML VTK::IOLegacy VTK::IOParallelXML VTK::IOExodus)
+vtk_module_autoinit(TARGETS pbvr_vtk
+  MODULES VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML
+          VTK::IOLegacy VTK::IOParallelXML VTK::IOExodus)

@@ -1,0 +1,189 @@
+// readDataObject: VTK files through VTK's own readers, failures as one FileError.
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include <vtkDataObject.h>
+#include <vtkDataObjectTypes.h>
+#include <vtkDataSetReader.h>
+#include <vtkExodusIIReader.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkUnstructuredGridReader.h>
+#include <vtkXMLPUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include "pbvr/error.hpp"
+#include "pbvr/vtk/io.hpp"
+#include "vtk_messages.hpp"
+
+namespace pbvr::vtk {
+namespace {
+
+enum class Format { None, Xml, ParallelXml, Legacy, Exodus };
+
+bool hasSuffix(std::string_view path, std::string_view suffix) {
+  if (path.size() < suffix.size()) return false;
+  return std::equal(suffix.begin(), suffix.end(), path.end() - suffix.size(), [](char a, char b) {
+    return std::tolower(static_cast<unsigned char>(a)) == b;
+  });
+}
+
+Format formatOf(std::string_view path) {
+  if (hasSuffix(path, ".vtu")) return Format::Xml;
+  if (hasSuffix(path, ".pvtu")) return Format::ParallelXml;
+  if (hasSuffix(path, ".vtk")) return Format::Legacy;
+  for (const std::string_view suffix : {".ex2", ".exo", ".e", ".exii"})
+    if (hasSuffix(path, suffix)) return Format::Exodus;
+  return Format::None;
+}
+
+class Failure {
+ public:
+  Failure(const std::string& path, const detail::MessageCapture& capture)
+      : path_(path), capture_(capture) {}
+
+  [[noreturn]] void operator()(const std::string& what) const {
+    throw FileError("cannot read '" + path_ + "': " + what);
+  }
+  // Fails with VTK's first error message, if the reader reported one.
+  void onVtkError(const std::string& fallback, bool failed) const {
+    if (failed || !capture_.errors().empty()) (*this)(capture_.firstError(fallback));
+  }
+
+ private:
+  const std::string& path_;
+  const detail::MessageCapture& capture_;
+};
+
+template <typename Reader>
+vtkSmartPointer<vtkDataObject> readXml(const std::string& path, const Failure& fail,
+                                       const char* kind) {
+  auto reader = vtkSmartPointer<Reader>::New();
+  // CanReadFile parses only the root element: the cheap, quiet test of the suffix.
+  if (!reader->CanReadFile(path.c_str()))
+    fail(std::string("not a VTK XML ") + kind + " file (its suffix says it is one)");
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  fail.onVtkError("the XML reader failed", reader->GetErrorCode() != 0);
+  return reader->GetOutputDataObject(0);
+}
+
+vtkSmartPointer<vtkDataObject> readLegacy(const std::string& path, const Failure& fail) {
+  auto reader = vtkSmartPointer<vtkUnstructuredGridReader>::New();
+  reader->SetFileName(path.c_str());
+  if (!reader->IsFileUnstructuredGrid()) {
+    auto any = vtkSmartPointer<vtkDataSetReader>::New();
+    any->SetFileName(path.c_str());
+    const int type = any->ReadOutputType();
+    if (type < 0) fail("not a legacy VTK file (its suffix says it is one)");
+    fail(std::string("a legacy VTK file of a ") + vtkDataObjectTypes::GetClassNameFromTypeId(type) +
+         "; only unstructured grids (DATASET UNSTRUCTURED_GRID) hold 3D cells");
+  }
+  // Without these the reader keeps only the first array of each attribute kind.
+  reader->ReadAllScalarsOn();
+  reader->ReadAllVectorsOn();
+  reader->ReadAllTensorsOn();
+  reader->ReadAllNormalsOn();
+  reader->ReadAllTCoordsOn();
+  reader->ReadAllColorScalarsOn();
+  reader->ReadAllFieldsOn();
+  reader->Update();
+  fail.onVtkError("the legacy reader failed", reader->GetErrorCode() != 0);
+  return reader->GetOutputDataObject(0);
+}
+
+// Exodus II files are NetCDF (classic or 64-bit) or HDF5 files. Checked first
+// because the Exodus library reports a foreign file on stderr itself.
+bool hasExodusSignature(const std::string& path) {
+  std::array<char, 8> head{};
+  std::ifstream file(path, std::ios::binary);
+  file.read(head.data(), head.size());
+  const std::string_view bytes(head.data(), static_cast<std::size_t>(file.gcount()));
+  return bytes.starts_with("CDF\x01") || bytes.starts_with("CDF\x02") ||
+         bytes.starts_with("CDF\x05") || bytes.starts_with("\x89HDF\r\n\x1a\n");
+}
+
+vtkSmartPointer<vtkDataObject> readExodus(const std::string& path, const Failure& fail) {
+  if (!hasExodusSignature(path))
+    fail("not an Exodus II file (neither NetCDF nor HDF5; its suffix says it is one)");
+  auto reader = vtkSmartPointer<vtkExodusIIReader>::New();
+  reader->SetFileName(path.c_str());
+  reader->UpdateInformation();
+  fail.onVtkError("the Exodus II reader cannot open it", false);
+  reader->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
+  reader->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
+  // Bookkeeping arrays of the reader, not fields of the simulation.
+  reader->GenerateObjectIdCellArrayOff();
+  reader->GenerateGlobalElementIdArrayOff();
+  reader->GenerateGlobalNodeIdArrayOff();
+  reader->GenerateImplicitElementIdArrayOff();
+  reader->GenerateImplicitNodeIdArrayOff();
+  reader->GenerateFileIdArrayOff();
+  reader->Update();
+  fail.onVtkError("the Exodus II reader failed", reader->GetErrorCode() != 0);
+  return reader->GetOutputDataObject(0);
+}
+
+}  // namespace
+
+bool isVtkFile(std::string_view path) {
+  return formatOf(path) != Format::None;
+}
+
+vtkSmartPointer<vtkDataObject> readDataObject(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::exists(path, error))
+    throw FileError("cannot read '" + path + "': no such file");
+  if (!std::filesystem::is_regular_file(path, error))
+    throw FileError("cannot read '" + path + "': not a regular file");
+  const Format format = formatOf(path);
+  if (format == Format::None) {
+    throw FileError("cannot read '" + path +
+                    "': unknown suffix (the VTK adapter reads .vtu, .pvtu, .vtk, .ex2, .exo, .e "
+                    "and .exii)");
+  }
+  const detail::MessageCapture capture;
+  const Failure fail(path, capture);
+  vtkSmartPointer<vtkDataObject> data;
+  switch (format) {
+    case Format::Xml:
+      data = readXml<vtkXMLUnstructuredGridReader>(path, fail, "UnstructuredGrid (.vtu)");
+      break;
+    case Format::ParallelXml:
+      data = readXml<vtkXMLPUnstructuredGridReader>(path, fail, "PUnstructuredGrid (.pvtu)");
+      break;
+    case Format::Legacy:
+      data = readLegacy(path, fail);
+      break;
+    case Format::Exodus:
+      data = readExodus(path, fail);
+      break;
+    case Format::None:
+      break;
+  }
+  if (data == nullptr) fail("the reader returned no data");
+  return data;
+}
+
+VtkTetMesh readVtkTetMesh(const std::string& path, const ConvertOptions& options) {
+  const vtkSmartPointer<vtkDataObject> data = readDataObject(path);
+  // The conversion's messages do not know the file: put its name in front.
+  try {
+    return fromVtk(data, options);
+  } catch (const UnknownFieldError& error) {
+    throw UnknownFieldError(path + ": " + error.what());
+  } catch (const InvalidMeshError& error) {
+    throw InvalidMeshError(path + ": " + error.what());
+  }
+}
+
+TetMesh readMesh(const std::string& path, const ConvertOptions& options) {
+  return readVtkTetMesh(path, options).toTetMesh();
+}
+
+}  // namespace pbvr::vtk
