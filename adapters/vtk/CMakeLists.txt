@@ -5,6 +5,7 @@ add_library(pbvr_vtk STATIC
   src/cell_split.cpp
   src/convert.cpp
   src/field_selector.cpp
+  src/netcdf_extent.cpp
   src/read_vtk_file.cpp
   src/vtk_messages.cpp
   src/write_vtu.cpp

@@ -17,6 +17,7 @@
 #include <vtkXMLPUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include "netcdf_extent.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/vtk/io.hpp"
 #include "vtk_messages.hpp"
@@ -50,15 +51,29 @@ class Failure {
   [[noreturn]] void operator()(const std::string& what) const {
     throw FileError("cannot read '" + path_ + "': " + what);
   }
-  // Fails with VTK's first error message, if the reader reported one.
-  void onVtkError(const std::string& fallback, bool failed) const {
-    if (failed || !capture_.errors().empty()) (*this)(capture_.firstError(fallback));
+  // Fails with VTK's first message when the reader failed or reported an
+  // error (or, with `warningsFail`, a warning).
+  void onVtkMessages(const std::string& fallback, bool failed, bool warningsFail = false) const {
+    if (failed || !capture_.errors().empty() || (warningsFail && !capture_.warnings().empty()))
+      (*this)(capture_.firstMessage(fallback));
   }
 
  private:
   const std::string& path_;
   const detail::MessageCapture& capture_;
 };
+
+bool endsWithClosingTag(const std::string& path) {
+  constexpr std::string_view kClosingTag = "</VTKFile>";
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = file.tellg();
+  const std::streamoff tail = std::min<std::streamoff>(size, 256);
+  std::string end(static_cast<std::size_t>(tail), '\0');
+  file.seekg(size - tail);
+  file.read(end.data(), tail);
+  while (!end.empty() && std::isspace(static_cast<unsigned char>(end.back()))) end.pop_back();
+  return file && end.ends_with(kClosingTag);
+}
 
 template <typename Reader>
 vtkSmartPointer<vtkDataObject> readXml(const std::string& path, const Failure& fail,
@@ -67,9 +82,12 @@ vtkSmartPointer<vtkDataObject> readXml(const std::string& path, const Failure& f
   // CanReadFile parses only the root element: the cheap, quiet test of the suffix.
   if (!reader->CanReadFile(path.c_str()))
     fail(std::string("not a VTK XML ") + kind + " file (its suffix says it is one)");
+  // The reader takes appended data by offset and never parses the end of the
+  // file; a file cut within its closing tags would pass unnoticed.
+  if (!endsWithClosingTag(path)) fail("truncated: it does not end with </VTKFile>");
   reader->SetFileName(path.c_str());
   reader->Update();
-  fail.onVtkError("the XML reader failed", reader->GetErrorCode() != 0);
+  fail.onVtkMessages("the XML reader failed", reader->GetErrorCode() != 0);
   return reader->GetOutputDataObject(0);
 }
 
@@ -93,12 +111,15 @@ vtkSmartPointer<vtkDataObject> readLegacy(const std::string& path, const Failure
   reader->ReadAllColorScalarsOn();
   reader->ReadAllFieldsOn();
   reader->Update();
-  fail.onVtkError("the legacy reader failed", reader->GetErrorCode() != 0);
+  // A legacy file cut short in its data gives only a warning ("Error reading
+  // binary data!") and zeros or a shorter array: warnings fail here too.
+  fail.onVtkMessages("the legacy reader failed", reader->GetErrorCode() != 0, true);
   return reader->GetOutputDataObject(0);
 }
 
-// Exodus II files are NetCDF (classic or 64-bit) or HDF5 files. Checked first
-// because the Exodus library reports a foreign file on stderr itself.
+// Exodus II files are NetCDF (classic, 64-bit offset, CDF-5) or HDF5 files.
+// Checked first because the Exodus library reports a foreign file on stderr
+// itself.
 bool hasExodusSignature(const std::string& path) {
   std::array<char, 8> head{};
   std::ifstream file(path, std::ios::binary);
@@ -111,10 +132,20 @@ bool hasExodusSignature(const std::string& path) {
 vtkSmartPointer<vtkDataObject> readExodus(const std::string& path, const Failure& fail) {
   if (!hasExodusSignature(path))
     fail("not an Exodus II file (neither NetCDF nor HDF5; its suffix says it is one)");
+  const detail::NetcdfExtent extent = detail::classicNetcdfExtent(path);
+  if (extent.classic) {
+    if (!extent.headerComplete) fail("truncated or corrupt: its NetCDF header ends early");
+    std::error_code error;
+    const std::uintmax_t size = std::filesystem::file_size(path, error);
+    if (size < extent.dataEnd) {
+      fail("truncated: its NetCDF header describes " + std::to_string(extent.dataEnd) +
+           " bytes, the file has " + std::to_string(size));
+    }
+  }
   auto reader = vtkSmartPointer<vtkExodusIIReader>::New();
   reader->SetFileName(path.c_str());
   reader->UpdateInformation();
-  fail.onVtkError("the Exodus II reader cannot open it", false);
+  fail.onVtkMessages("the Exodus II reader cannot open it", false);
   reader->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
   reader->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
   // Bookkeeping arrays of the reader, not fields of the simulation.
@@ -125,7 +156,7 @@ vtkSmartPointer<vtkDataObject> readExodus(const std::string& path, const Failure
   reader->GenerateImplicitNodeIdArrayOff();
   reader->GenerateFileIdArrayOff();
   reader->Update();
-  fail.onVtkError("the Exodus II reader failed", reader->GetErrorCode() != 0);
+  fail.onVtkMessages("the Exodus II reader failed", reader->GetErrorCode() != 0);
   return reader->GetOutputDataObject(0);
 }
 

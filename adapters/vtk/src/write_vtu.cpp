@@ -99,7 +99,7 @@ void writeVtu(const std::string& path, const TetMeshView& mesh) {
   writer->EncodeAppendedDataOff();  // raw bytes: smaller and faster than base64
   const int written = writer->Write();
   if (written != 1 || writer->GetErrorCode() != 0 || !capture.errors().empty())
-    throw FileError("cannot write '" + path + "': " + capture.firstError("the writer failed"));
+    throw FileError("cannot write '" + path + "': " + capture.firstMessage("the writer failed"));
 }
 
 void writeVtu(const std::string& path, const TetMesh& mesh) {
