@@ -22,7 +22,7 @@ file(WRITE ${_cli_dir}/malformed.tf "0.5 1 1\n")
 # Every option that --help must document; check_help.cmake wants each one at
 # the start of a line of the option list.
 set(_cli_options
-    --output --field --stats --quiet --help --version
+    --output --field --cell-data --info --stats --quiet --help --version
     --tf --opacity --range
     --particles --subpixel --classification --depth-enhancement --depth-strength --gaussian
     --size --background --seed --backend --threads
@@ -78,6 +78,11 @@ add_test(NAME cli.render_constant_field
          COMMAND ${_cli_exe} ${_cli_dir}/constant_field.pbvm -o ${_cli_dir}/constant.png
                  --size 16x16 --particles 1000 --backend cpu --quiet)
 
+# --info describes a mesh and renders nothing: no -o needed.
+add_test(NAME cli.info_spx COMMAND ${_cli_exe} --info ${_cli_spx})
+set_tests_properties(cli.info_spx PROPERTIES
+                     PASS_REGULAR_EXPRESSION "points: 2896\n.*tets: 12936 \\(1 degenerate\\).*density")
+
 # --- errors: one line on stderr, nothing on stdout, exit 2 (usage) or 1 (run time) ---
 
 function(pbvr_cli_error_test name expected_rc)
@@ -124,6 +129,17 @@ pbvr_cli_error_test(unknown_mesh_format 1 ${_cli_dir}/unknown_suffix.xyz ${_cli_
 pbvr_cli_error_test(unwritable_output 1 ${_cli_spx} ${_cli_out} -o ${_cli_dir}/no/such/dir/x.png)
 pbvr_cli_error_test(unwritable_stats 1
                     ${_cli_spx} ${_cli_out} --stats ${_cli_dir}/no/such/dir/stats.json)
+pbvr_cli_error_test(cell_data 2 ${_cli_spx} ${_cli_out} --cell-data median)
+pbvr_cli_error_test(info_missing_mesh 1 --info ${_cli_dir}/no_such_mesh.inp)
 if(NOT PBVR_WITH_CUDA)
   pbvr_cli_error_test(cuda_not_built 1 ${_cli_spx} ${_cli_out} --backend cuda)
+endif()
+
+# --- VTK files: through the adapter when it is built, else one clear error ---
+
+file(WRITE ${_cli_dir}/garbage.vtu "this is not VTK XML\n")
+if(PBVR_WITH_VTK)
+  include(vtk_cases.cmake)
+else()
+  pbvr_cli_error_test(vtk_needs_adapter 1 ${_cli_dir}/garbage.vtu ${_cli_out})
 endif()

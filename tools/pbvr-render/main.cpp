@@ -9,6 +9,7 @@
 #include <string>
 #include <system_error>
 
+#include "mesh_input.hpp"
 #include "options.hpp"
 #include "pbvr/config.hpp"
 #include "pbvr/pbvr.hpp"
@@ -117,9 +118,13 @@ void writeStats(const std::string& path, const pbvr::FrameStats& stats) {
 }
 
 int run(const Options& options) {
+  if (options.info) {
+    std::cout << pbvr::cli::meshInfo(options);
+    return 0;
+  }
   pbvr::TransferFunction tf = loadTransferFunction(options);
   pbvr::Renderer renderer(options.backend);
-  const pbvr::TetMesh mesh = pbvr::readMesh(options.meshPath);
+  const pbvr::TetMesh mesh = pbvr::cli::loadMesh(options);
   const pbvr::Scene scene(mesh.view(), chooseField(options, mesh));
   setRange(tf, options, scene);
   const pbvr::Camera camera = makeCamera(options, scene);

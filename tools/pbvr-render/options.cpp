@@ -166,11 +166,31 @@ const std::vector<OptionSpec>& optionTable() {
            requireNonEmpty(option, value, "a file name");
            o.outputPath = value;
          }},
-        {io, "--field", "", "NAME", "scalar field to render (default: the mesh's first field)",
+        {io, "--field", "", "NAME",
+         "field to render; in VTK files a point or cell array, NAME:magnitude, NAME:N or "
+         "NAME:x|y|z picking from a vector array whose NAME alone means its magnitude "
+         "(default: the mesh's first field; in VTK files the first point array, else the first "
+         "cell array)",
          [](Options& o, std::string_view option, std::string_view value) {
            requireNonEmpty(option, value, "a field name");
            o.fieldName = value;
          }},
+        {io, "--cell-data", "", "average|constant",
+         "how a VTK cell array becomes the field: the mean of the cells at each point, or "
+         "constant per cell (each tet gets points of its own) (default: average)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           if (value == "average") {
+             o.cellData = CellData::Average;
+           } else if (value == "constant") {
+             o.cellData = CellData::Constant;
+           } else {
+             throwBadValue(option, value, "average or constant");
+           }
+         }},
+        {io, "--info", "", "",
+         "print the mesh's points, cells by type, tets after the split and arrays with their "
+         "ranges, render nothing (default: off)",
+         [](Options& o, std::string_view, std::string_view) { o.info = true; }},
         {io, "--stats", "", "FILE",
          "write the frame statistics as JSON to FILE, '-' for stdout (default: none)",
          [](Options& o, std::string_view option, std::string_view value) {
@@ -373,7 +393,8 @@ void checkCombinations(const Options& options, const std::vector<std::string_vie
   if (positional.size() > 1) {
     throw UsageError("unexpected argument '"s.append(positional[1]) + "': give one MESH only");
   }
-  if (options.outputPath.empty()) throw UsageError("missing -o/--output FILE (see --help)");
+  if (options.outputPath.empty() && !options.info)
+    throw UsageError("missing -o/--output FILE (see --help)");
   if (options.eye) {
     for (const std::string_view orbitOption : {"--azimuth", "--elevation", "--distance"}) {
       if (contains(seen, orbitOption)) {
@@ -477,9 +498,11 @@ std::string helpText() {
   std::string text =
       "Usage: pbvr-render MESH -o OUT.png [options]\n"
       "\n"
-      "Renders a tetrahedral mesh (AVS UCD .inp or pbvr .pbvm) with particle-based\n"
-      "volume rendering and writes a PNG. Options take their value as '--name VALUE'\n"
-      "or '--name=VALUE'. Exit status: 0 success, 1 run-time error, 2 usage error.\n";
+      "Renders a tetrahedral mesh (AVS UCD .inp or pbvr .pbvm; with the VTK adapter\n"
+      "also .vtu, .pvtu, legacy .vtk and Exodus II .ex2/.exo/.e, every 3D cell split\n"
+      "into tets) with particle-based volume rendering and writes a PNG. Options take\n"
+      "their value as '--name VALUE' or '--name=VALUE'. Exit status: 0 success,\n"
+      "1 run-time error, 2 usage error.\n";
   std::string_view group;
   for (const OptionSpec& spec : optionTable()) {
     if (spec.group != group) {

@@ -25,11 +25,18 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How a cell array of a VTK file becomes the rendered field (--cell-data).
+enum class CellData { Average, Constant };
+
 struct Options {
   std::string meshPath;
   std::string outputPath;
-  /// Empty: the mesh's first field.
+  /// Empty: the mesh's first field. For VTK files a selector (NAME, NAME:magnitude,
+  /// NAME:N, NAME:x) of a point or cell array.
   std::string fieldName;
+  CellData cellData = CellData::Average;
+  /// --info: describe the mesh instead of rendering (no -o needed).
+  bool info = false;
   /// A preset name, else an existing file (TransferFunction::load).
   std::string transferFunction = "rainbow";
   /// Peak opacity of a preset's ramp, in [0, 1].
