@@ -30,6 +30,9 @@ target_link_libraries(pbvr_tests PRIVATE pbvr GTest::gtest GTest::gtest_main ZLI
 gtest_discover_tests(pbvr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_subdirectory(cli)
+if(PBVR_WITH_VTK)
+  add_subdirectory(vtk)
+endif()
 
 # The committed .clang-format is the style: the sources must already match it.
 find_program(CLANG_FORMAT clang-format)
@@ -38,7 +41,8 @@ if(CLANG_FORMAT)
        ${PROJECT_SOURCE_DIR}/libpbvr/*.hpp ${PROJECT_SOURCE_DIR}/libpbvr/*.cpp
        ${PROJECT_SOURCE_DIR}/libpbvr/*.cu ${PROJECT_SOURCE_DIR}/tests/*.hpp
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tools/*.hpp
-       ${PROJECT_SOURCE_DIR}/tools/*.cpp ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp)
+       ${PROJECT_SOURCE_DIR}/tools/*.cpp ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp
+       ${PROJECT_SOURCE_DIR}/adapters/*.hpp ${PROJECT_SOURCE_DIR}/adapters/*.cpp)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run --Werror ${_pbvr_sources})
 endif()
 

@@ -29,9 +29,10 @@ enum class Format { None, Xml, ParallelXml, Legacy, Exodus };
 
 bool hasSuffix(std::string_view path, std::string_view suffix) {
   if (path.size() < suffix.size()) return false;
-  return std::equal(suffix.begin(), suffix.end(), path.end() - suffix.size(), [](char a, char b) {
-    return std::tolower(static_cast<unsigned char>(a)) == b;
-  });
+  // `suffix` is lower case; the path may not be (MESH.VTU from Windows tools).
+  return std::equal(
+      suffix.begin(), suffix.end(), path.end() - suffix.size(),
+      [](char lower, char c) { return std::tolower(static_cast<unsigned char>(c)) == lower; });
 }
 
 Format formatOf(std::string_view path) {
