@@ -42,3 +42,48 @@ pbvr_cli_error_test(vtk_no_3d_cells 1 ${_cli_dir}/triangle_only.vtk ${_cli_out})
 pbvr_cli_error_test(vtk_polydata 1 ${_cli_dir}/polydata.vtk ${_cli_out})
 pbvr_cli_error_test(vtk_missing_file 1 ${_cli_dir}/no_such_mesh.vtu ${_cli_out})
 pbvr_cli_error_test(vtk_info_truncated 1 --info ${_cli_dir}/truncated.vtk)
+
+# --- pbvr-convert: VTK files to .pbvm for machines without VTK, and to .vtu ---
+
+set(_convert_exe $<TARGET_FILE:pbvr-convert>)
+add_test(NAME cli.convert.help COMMAND ${_convert_exe} --help)
+set_tests_properties(cli.convert.help PROPERTIES
+                     PASS_REGULAR_EXPRESSION "^Usage: pbvr-convert IN OUT.*--field.*--cell-data")
+add_test(NAME cli.convert.to_pbvm
+         COMMAND ${_convert_exe} ${_cli_data}/fire_ug_hex.vtu ${_cli_dir}/fire.pbvm
+                 --field t --field uvw:x)
+set_tests_properties(cli.convert.to_pbvm PROPERTIES
+                     FIXTURES_SETUP cli_fire_pbvm
+                     PASS_REGULAR_EXPRESSION "12323 points, 62772 tets, fields t, uvw:x")
+# The converted mesh renders with the core reader alone, as on the GPU machine.
+add_test(NAME cli.convert.render_pbvm
+         COMMAND ${_cli_exe} ${_cli_dir}/fire.pbvm -o ${_cli_dir}/fire_pbvm.png --size 32x32
+                 --particles 50k --backend cpu --field uvw:x)
+set_tests_properties(cli.convert.render_pbvm PROPERTIES
+                     FIXTURES_REQUIRED cli_fire_pbvm
+                     PASS_REGULAR_EXPRESSION "^pbvr-render: cpu .*62772 cells.* -> ")
+add_test(NAME cli.convert.to_vtu
+         COMMAND ${_convert_exe} ${_cli_data}/can.vtu ${_cli_dir}/can_cells.vtu --field EQPS
+                 --cell-data constant)
+set_tests_properties(cli.convert.to_vtu PROPERTIES
+                     FIXTURES_SETUP cli_can_vtu
+                     PASS_REGULAR_EXPRESSION "115200 points, 28800 tets, fields EQPS")
+add_test(NAME cli.convert.info_vtu COMMAND ${_cli_exe} --info ${_cli_dir}/can_cells.vtu)
+set_tests_properties(cli.convert.info_vtu PROPERTIES
+                     FIXTURES_REQUIRED cli_can_vtu
+                     PASS_REGULAR_EXPRESSION "points: 115200\n.*Tetra 28800.*EQPS")
+
+function(pbvr_convert_error_test name expected_rc)
+  string(REPLACE ";" "|" _args "${ARGN}")
+  add_test(NAME cli.convert.error.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=${_convert_exe} -DEXPECT_RC=${expected_rc}
+                   -DTOOL=pbvr-convert "-DARGS=${_args}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endfunction()
+pbvr_convert_error_test(output_suffix 2 ${_cli_data}/bluntfin.vtu ${_cli_dir}/out.png)
+pbvr_convert_error_test(one_argument 2 ${_cli_data}/bluntfin.vtu)
+pbvr_convert_error_test(missing_array 2 ${_cli_data}/bluntfin.vtu ${_cli_dir}/out.pbvm
+                        --field Pressure)
+pbvr_convert_error_test(cell_data 2 ${_cli_data}/can.vtu ${_cli_dir}/out.pbvm --cell-data mean)
+pbvr_convert_error_test(garbage 1 ${_cli_dir}/garbage.vtu ${_cli_dir}/out.pbvm)
+pbvr_convert_error_test(missing_input 1 ${_cli_dir}/no_such_mesh.vtu ${_cli_dir}/out.pbvm)
