@@ -27,3 +27,14 @@ add_custom_command(TARGET bench_render POST_BUILD
           "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${_pbvr_benchmark_soname}"
   COMMENT "Copying ${_pbvr_benchmark_soname} next to bench_render"
   VERBATIM)
+
+# Reading VTK files through the adapter: a separate executable, so that
+# bench_render (which goes to the GPU machine) needs no VTK.
+if(PBVR_WITH_VTK)
+  add_executable(bench_vtk_read bench_vtk_read.cpp)
+  target_link_libraries(bench_vtk_read PRIVATE pbvr_vtk benchmark::benchmark)
+  target_compile_options(bench_vtk_read PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(bench_vtk_read PRIVATE
+    PBVR_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  set_target_properties(bench_vtk_read PROPERTIES BUILD_RPATH "$ORIGIN")
+endif()

@@ -143,7 +143,7 @@ int CellSplitter::split(Shape shape, const vtkIdType* ids, std::int64_t offset) 
     global[i] = static_cast<std::int64_t>(ids[local]) + offset;
   }
   if (shape == Shape::Tetra) {
-    tets_.insert(tets_.end(), global.begin(), global.begin() + 4);
+    for (int i = 0; i < 4; ++i) tets_.push_back(global[i]);
     return 1;
   }
   const std::int64_t apex = *std::min_element(global.begin(), global.begin() + corners);
@@ -191,7 +191,10 @@ int CellSplitter::coneOverFace(const std::int64_t* face, int size, std::int64_t 
       continue;
     }
     // (a, c, b, apex): positive when the face is outward, as VTK lists it.
-    tets_.insert(tets_.end(), {a, c, b, apex});
+    tets_.push_back(a);
+    tets_.push_back(c);
+    tets_.push_back(b);
+    tets_.push_back(apex);
     ++added;
   }
   return added;
