@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -53,11 +54,14 @@ void PrintTo(const DataFile& file, std::ostream* out) {
 
 class DataFiles : public testing::TestWithParam<DataFile> {};
 
-// The file's tets as the renderer gets them, and (for VTK files) the source.
+// The file's tets as the renderer gets them, the source cells they came from,
+// and the source grid as VTK reads it. The core reader's files (spx.inp) are tets
+// already; their source is the same tets handed to VTK.
 struct Loaded {
   pbvr::TetMesh core;                        // spx.inp
   std::optional<pbvr::vtk::VtkTetMesh> vtk;  // every other file
   vtkSmartPointer<vtkDataObject> source;
+  std::vector<std::int64_t> sourceCells;
   const pbvr::TetMeshView& view() const { return vtk ? vtk->view() : coreView; }
   pbvr::TetMeshView coreView;
 };
@@ -68,10 +72,17 @@ Loaded load(const std::string& name) {
   if (pbvr::vtk::isVtkFile(path)) {
     loaded.source = pbvr::vtk::readDataObject(path);
     loaded.vtk = pbvr::vtk::fromVtk(loaded.source);
-  } else {
-    loaded.core = pbvr::readMesh(path);
-    loaded.coreView = loaded.core.view();
+    loaded.sourceCells = loaded.vtk->sourceCells();
+    return loaded;
   }
+  loaded.core = pbvr::readMesh(path);
+  loaded.coreView = loaded.core.view();
+  const std::string copy = testing::TempDir() + "/pbvr-test-" + name + ".vtu";
+  pbvr::vtk::writeVtu(copy, loaded.core);
+  loaded.source = pbvr::vtk::readDataObject(copy);
+  std::filesystem::remove(copy);
+  loaded.sourceCells.resize(static_cast<std::size_t>(loaded.core.cellCount()));
+  std::iota(loaded.sourceCells.begin(), loaded.sourceCells.end(), 0);
   return loaded;
 }
 
@@ -88,10 +99,10 @@ TEST(DataFolder, EveryMeshFileIsTested) {
 TEST_P(DataFiles, TetCountIsTheDocumentedSplit) {
   const Loaded loaded = load(GetParam().name);
   EXPECT_EQ(loaded.view().tets.cellCount, GetParam().tets);
-  if (!loaded.vtk) return;
   // The same count from VTK's description of the cells, collapsed ones included.
   const pbvr::test::SourceFacts facts = pbvr::test::analyzeSource(loaded.source);
-  EXPECT_EQ(loaded.vtk->report().tets, facts.expectedTets);
+  EXPECT_EQ(loaded.view().tets.cellCount, facts.expectedTets);
+  if (!loaded.vtk) return;
   EXPECT_EQ(loaded.vtk->report().cells3D, facts.cells3D);
   EXPECT_EQ(loaded.vtk->report().collapsedTetsSkipped, 0);
 }
@@ -99,9 +110,8 @@ TEST_P(DataFiles, TetCountIsTheDocumentedSplit) {
 TEST_P(DataFiles, VolumeIsTheSourceVolume) {
   const Loaded loaded = load(GetParam().name);
   const pbvr::TetMeshView& view = loaded.view();
-  if (!loaded.vtk) GTEST_SKIP() << "a tet file read by the core: its cells are the tets";
   const pbvr::test::SourceFacts facts = pbvr::test::analyzeSource(loaded.source);
-  const std::vector<std::int64_t>& sourceCells = loaded.vtk->sourceCells();
+  const std::vector<std::int64_t>& sourceCells = loaded.sourceCells;
   const std::size_t cells = facts.boundedVolume.size();
   std::vector<double> signedSplit(cells, 0.0), split(cells, 0.0);
   for (std::int64_t t = 0; t < view.tets.cellCount; ++t) {
@@ -146,7 +156,6 @@ TEST_P(DataFiles, NoCracks) {
   const Loaded loaded = load(GetParam().name);
   const pbvr::test::TriangleSharing sharing = pbvr::test::triangleSharing(loaded.view());
   EXPECT_EQ(sharing.overShared, 0);
-  if (!loaded.vtk) return;
   // A crack leaves triangles unshared inside the mesh: the boundary would grow.
   const pbvr::test::SourceFacts facts = pbvr::test::analyzeSource(loaded.source);
   EXPECT_EQ(sharing.boundary, facts.boundaryTriangles);
