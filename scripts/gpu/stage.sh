@@ -5,7 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 data="${1:-../shared/data}"
-cmake -S . -B gpu/build -G Ninja -DCMAKE_CUDA_ARCHITECTURES=90 -DPBVR_WITH_CUDA=ON >/dev/null
+# Without VTK: the GPU machine has none, and the staged pbvr-render must not
+# need its libraries (VTK meshes travel as .pbvm, made by pbvr-convert).
+cmake -S . -B gpu/build -G Ninja -DCMAKE_CUDA_ARCHITECTURES=90 -DPBVR_WITH_CUDA=ON \
+  -DPBVR_WITH_VTK=OFF >/dev/null
 cmake --build gpu/build -j2
 rm -rf gpu/stage && mkdir -p gpu/stage/data
 cp gpu/build/bin/pbvr_tests gpu/build/bin/bench_render gpu/build/bin/pbvr-render \

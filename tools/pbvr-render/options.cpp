@@ -161,7 +161,7 @@ const std::vector<OptionSpec>& optionTable() {
     const std::string render = "Rendering";
     const std::string camera = "Camera (default: the whole mesh fills the image)";
     return std::vector<OptionSpec>{
-        {io, "--output", "-o", "FILE", "PNG file to write (required)",
+        {io, "--output", "-o", "FILE", "PNG file to write (required unless --info)",
          [](Options& o, std::string_view option, std::string_view value) {
            requireNonEmpty(option, value, "a file name");
            o.outputPath = value;
