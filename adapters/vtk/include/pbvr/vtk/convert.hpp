@@ -46,7 +46,9 @@ struct ConvertOptions {
   CellDataMode cellData = CellDataMode::AverageToPoints;
 };
 
-/// What a conversion found and did. Cell counts are over every block used.
+/// What a conversion found and did. Cell counts cover every grid of the input;
+/// `blocks` and `sourcePoints` only the grids that have 3D cells (the others
+/// contribute nothing to the mesh).
 struct ConversionReport {
   std::int64_t blocks = 0;        // unstructured grids with at least one 3D cell
   std::int64_t sourcePoints = 0;  // points of those grids
@@ -88,8 +90,8 @@ class VtkTetMesh {
   /// int64 tets, and the selected fields.
   const TetMeshView& view() const { return view_; }
   const ConversionReport& report() const { return report_; }
-  /// Per output tet, the source cell it came from, numbered over the blocks
-  /// in traversal order (block 0's cells first).
+  /// Per output tet, the source cell it came from: its cell id in its grid
+  /// plus the cell counts of the grids with 3D cells before it in traversal order.
   const std::vector<std::int64_t>& sourceCells() const { return sourceCell_; }
   /// An owning double-precision copy.
   TetMesh toTetMesh() const;
