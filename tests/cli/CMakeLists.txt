@@ -22,7 +22,7 @@ file(WRITE ${_cli_dir}/malformed.tf "0.5 1 1\n")
 # Every option that --help must document; check_help.cmake wants each one at
 # the start of a line of the option list.
 set(_cli_options
-    --output --field --stats --quiet --help --version
+    --output --field --cell-data --info --stats --quiet --help --version
     --tf --opacity --range
     --particles --subpixel --classification --depth-enhancement --depth-strength --gaussian
     --size --background --seed --backend --threads
@@ -92,6 +92,10 @@ add_test(NAME cli.render_reference
                  --unit-distance 0.5 --opacity 0.5 --reference --reference-rays 2)
 set_tests_properties(cli.render_reference PROPERTIES
                      PASS_REGULAR_EXPRESSION "^pbvr-render: reference, 3072 rays, [0-9]+ segments")
+# --info describes a mesh and renders nothing: no -o needed.
+add_test(NAME cli.info_spx COMMAND ${_cli_exe} --info ${_cli_spx})
+set_tests_properties(cli.info_spx PROPERTIES
+                     PASS_REGULAR_EXPRESSION "points: 2896\n.*tets: 12936 \\(1 degenerate\\).*density")
 
 # --- errors: one line on stderr, nothing on stdout, exit 2 (usage) or 1 (run time) ---
 
@@ -148,6 +152,17 @@ pbvr_cli_error_test(reference_pre 2 ${_cli_spx} ${_cli_out} --reference --classi
 pbvr_cli_error_test(reference_with_stats 2 ${_cli_spx} ${_cli_out} --reference --stats -)
 pbvr_cli_error_test(reference_rays_alone 2 ${_cli_spx} ${_cli_out} --reference-rays 3)
 pbvr_cli_error_test(reference_rays_range 2 ${_cli_spx} ${_cli_out} --reference --reference-rays 0)
+pbvr_cli_error_test(cell_data 2 ${_cli_spx} ${_cli_out} --cell-data median)
+pbvr_cli_error_test(info_missing_mesh 1 --info ${_cli_dir}/no_such_mesh.inp)
 if(NOT PBVR_WITH_CUDA)
   pbvr_cli_error_test(cuda_not_built 1 ${_cli_spx} ${_cli_out} --backend cuda)
+endif()
+
+# --- VTK files: through the adapter when it is built, else one clear error ---
+
+file(WRITE ${_cli_dir}/garbage.vtu "this is not VTK XML\n")
+if(PBVR_WITH_VTK)
+  include(vtk_cases.cmake)
+else()
+  pbvr_cli_error_test(vtk_needs_adapter 1 ${_cli_dir}/garbage.vtu ${_cli_out})
 endif()

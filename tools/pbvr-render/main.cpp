@@ -9,6 +9,7 @@
 #include <string>
 #include <system_error>
 
+#include "mesh_input.hpp"
 #include "options.hpp"
 #include "pbvr/config.hpp"
 #include "pbvr/pbvr.hpp"
@@ -153,8 +154,12 @@ int writeReference(const Options& options, const pbvr::Scene& scene,
 }
 
 int run(const Options& options) {
+  if (options.info) {
+    std::cout << pbvr::cli::meshInfo(options);
+    return 0;
+  }
   pbvr::TransferFunction tf = loadTransferFunction(options);
-  const pbvr::TetMesh mesh = pbvr::readMesh(options.meshPath);
+  const pbvr::TetMesh mesh = pbvr::cli::loadMesh(options);
   const pbvr::Scene scene(mesh.view(), chooseField(options, mesh));
   setRange(tf, options, scene);
   const pbvr::Camera camera = makeCamera(options, scene);
