@@ -27,3 +27,8 @@ add_custom_command(TARGET bench_render POST_BUILD
           "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${_pbvr_benchmark_soname}"
   COMMENT "Copying ${_pbvr_benchmark_soname} next to bench_render"
   VERBATIM)
+
+# The VTK peers need VTK's rendering modules; builds without VTK never see them.
+if(PBVR_WITH_VTK)
+  add_subdirectory(vtk_peers)
+endif()
