@@ -79,6 +79,8 @@ vtkSmartPointer<vtkUnstructuredGridVolumeRayIntegrator> makeIntegrator(Integrato
       return vtkSmartPointer<vtkUnstructuredGridPreIntegration>::New();
     case IntegratorKind::Linear:
       return vtkSmartPointer<vtkUnstructuredGridLinearRayIntegrator>::New();
+    case IntegratorKind::VtkDefault:
+      return nullptr;
   }
   return nullptr;
 }
@@ -163,8 +165,9 @@ MapperRun runMapper(MapperKind kind, const Options& options, const pbvr::peers::
   window->AddRenderer(renderer);
 
   // The first frame builds the mappers' view-independent caches (PT's vertex
-  // colours, the integrator's tables, the ray caster's face lists) and
-  // compiles shaders; PT sorts on every frame, so it gets one more.
+  // colours and cell centres, the integrator's tables, the ray caster's face
+  // lists) and compiles shaders. PT, cheap per frame, gets a second one so that
+  // its sort's and framebuffer's allocations are surely behind it.
   const int warmUps = kind == MapperKind::ProjectedTetrahedra ? 2 : 1;
   for (int frame = 0; frame < warmUps; ++frame) {
     window->Render();

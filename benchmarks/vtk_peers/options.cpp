@@ -154,6 +154,8 @@ const char* integratorName(IntegratorKind integrator) {
       return "vtkUnstructuredGridPreIntegration";
     case IntegratorKind::Linear:
       return "vtkUnstructuredGridLinearRayIntegrator";
+    case IntegratorKind::VtkDefault:
+      return "the mapper's own choice";
   }
   return "?";
 }
@@ -208,15 +210,17 @@ Options parseOptions(int argc, const char* const* argv) {
     } else if (option == "--mapper") {
       o.mappers = parseMappers(option, args.word(option, "pt|zsweep|raycast|all"));
     } else if (option == "--integrator") {
-      const std::string_view value = args.word(option, "partial|preintegration|linear");
+      const std::string_view value = args.word(option, "partial|preintegration|linear|default");
       if (value == "partial") {
         o.integrator = IntegratorKind::PartialPreIntegration;
       } else if (value == "preintegration") {
         o.integrator = IntegratorKind::PreIntegration;
       } else if (value == "linear") {
         o.integrator = IntegratorKind::Linear;
+      } else if (value == "default") {
+        o.integrator = IntegratorKind::VtkDefault;
       } else {
-        throwBadValue(option, value, "partial, preintegration or linear");
+        throwBadValue(option, value, "partial, preintegration, linear or default");
       }
     } else if (option == "--opacity-input") {
       const std::string_view value = args.word(option, "matched|raw");
@@ -271,7 +275,8 @@ Scene (defaults as pbvr-render):
 VTK:
   --mapper M               pt, zsweep, raycast, all or a comma list (default: all)
   --integrator I           ZSweep and ray cast: partial (partial pre-integration),
-                           preintegration (VTK's default) or linear (default: partial)
+                           preintegration, linear, or default (VTK chooses; 9.1 takes
+                           preintegration) (default: partial)
   --opacity-input matched|raw
                            matched: VTK gets -ln(1 - alpha), so it integrates pbvr's
                            opacity-correct extinction; raw: VTK gets alpha itself

@@ -38,6 +38,8 @@ enum class IntegratorKind {
   PreIntegration,
   /// vtkUnstructuredGridLinearRayIntegrator: psi computed exactly, slowest.
   Linear,
+  /// None set: the mapper picks its own at render time.
+  VtkDefault,
 };
 
 const char* integratorName(IntegratorKind integrator);

@@ -70,9 +70,9 @@ vtkDataArray* chooseField(vtkUnstructuredGrid* grid, const std::string& fieldNam
   }
   if (vtkDataArray* array = pointData->GetArray(fieldName.c_str())) {
     if (!isScalarField(array))
-      throw std::runtime_error("--field '" + fieldName + "' has " +
-                               std::to_string(array->GetNumberOfComponents()) +
-                               " components; the mappers need one");
+      throw UsageError("--field '" + fieldName + "' has " +
+                       std::to_string(array->GetNumberOfComponents()) +
+                       " components; the mappers need one");
     return array;
   }
   std::string names;
@@ -80,8 +80,8 @@ vtkDataArray* chooseField(vtkUnstructuredGrid* grid, const std::string& fieldNam
     const char* name = pointData->GetArrayName(i);
     if (name != nullptr) names += (names.empty() ? "" : ", ") + std::string(name);
   }
-  throw std::runtime_error("--field '" + fieldName + "' is not a point field of " + path +
-                           " (point fields: " + names + ")");
+  throw UsageError("--field '" + fieldName + "' is not a point field of " + path +
+                   " (point fields: " + names + ")");
 }
 
 // One table entry as VTK gets it: R, G, B and the (scaled) opacity.
