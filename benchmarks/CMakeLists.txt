@@ -49,4 +49,6 @@ if(PBVR_WITH_VTK)
   target_compile_definitions(bench_vtk_read PRIVATE
     PBVR_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   set_target_properties(bench_vtk_read PROPERTIES BUILD_RPATH "$ORIGIN")
+  # The VTK peers need VTK's rendering modules; builds without VTK never see them.
+  add_subdirectory(vtk_peers)
 endif()

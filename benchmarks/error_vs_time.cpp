@@ -208,8 +208,9 @@ void run(const Options& o) {
   if (csvFile) csvFile << header << '\n';
 
   ProgressiveRenderer progressive(o.backend);
+  // Returns the candidates the density asked for (FrameStats::expectedCandidates).
   auto sweepFrames = [&](const RenderSettings& settings, const std::string& mode,
-                         std::uint64_t budget, const Image& own) {
+                         std::uint64_t budget, const Image& own) -> double {
     // Warm-up (uploads, allocations), then a fresh run.
     progressive.renderer().render(scene, tf, camera, settings);
     progressive.reset();
@@ -232,19 +233,21 @@ void run(const Options& o) {
       std::cout << row << std::endl;
       if (csvFile) csvFile << row << '\n';
     }
+    return progressive.lastStats().expectedCandidates;
   };
 
   for (int level : o.levels) {
     // Opacity mode: the density follows the TF, the view and l; the budget
-    // only caps it. One uncapped run per level, then the budgets as caps.
+    // only caps it. One uncapped run per level, then caps of 1/2 and 1/8 of
+    // what it asked for (a thinner medium: faster, biased).
     RenderSettings settings = base;
     settings.density = DensityModel::OpacityCorrect;
     settings.subpixelLevel = level;
     settings.particleBudget = 1ull << 36;
-    sweepFrames(settings, "opacity", 0, truth);
-    for (std::uint64_t budget : o.budgets) {
-      settings.particleBudget = budget;
-      sweepFrames(settings, "opacity", budget, truth);
+    const double wanted = sweepFrames(settings, "opacity", 0, truth);
+    for (const double fraction : {0.5, 0.125}) {
+      settings.particleBudget = static_cast<std::uint64_t>(wanted * fraction);
+      sweepFrames(settings, "opacity", settings.particleBudget, truth);
     }
     settings.density = DensityModel::Paper;
     for (std::uint64_t budget : o.budgets) {

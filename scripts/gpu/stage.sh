@@ -12,7 +12,11 @@ cmake -S . -B gpu/build -G Ninja -DCMAKE_CUDA_ARCHITECTURES=90 -DPBVR_WITH_CUDA=
 cmake --build gpu/build -j2
 rm -rf gpu/stage && mkdir -p gpu/stage/data
 cp gpu/build/bin/pbvr_tests gpu/build/bin/bench_render gpu/build/bin/pbvr-render \
+   gpu/build/bin/bench_error_vs_time \
    gpu/build/bin/libbenchmark.so.1* gpu/stage/
 cp "$data/spx.inp" gpu/stage/data/
 cp scripts/gpu/run.sh gpu/stage/
+# Cached reference images and converted VTK meshes for bench_error_vs_time
+# (made here: the GPU machine has no VTK, and references take CPU minutes).
+if [ -d gpu/refs ]; then cp -r gpu/refs gpu/stage/refs; fi
 du -sh gpu/stage
