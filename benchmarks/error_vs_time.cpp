@@ -211,13 +211,17 @@ void run(const Options& o) {
   // Returns the candidates the density asked for (FrameStats::expectedCandidates).
   auto sweepFrames = [&](const RenderSettings& settings, const std::string& mode,
                          std::uint64_t budget, const Image& own) -> double {
-    // Warm-up (uploads, allocations), then a fresh run.
-    progressive.renderer().render(scene, tf, camera, settings);
+    // Warm-up (uploads, allocations), then a fresh run. A frame's time is the
+    // wall time of renderNext: the render and the running average.
+    progressive.renderNext(scene, tf, camera, settings);
     progressive.reset();
     std::vector<double> frameMs;
     for (int frames = 1; frames <= o.maxFrames; ++frames) {
+      const auto start = std::chrono::steady_clock::now();
       const Image& average = progressive.renderNext(scene, tf, camera, settings);
-      frameMs.push_back(progressive.lastStats().totalMs);
+      frameMs.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
       if ((frames & (frames - 1)) != 0) continue;  // report powers of two
       const ImageError e = compareImages(average, truth);
       const ImageError self = compareImages(average, own);

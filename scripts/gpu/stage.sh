@@ -15,7 +15,7 @@ cp gpu/build/bin/pbvr_tests gpu/build/bin/bench_render gpu/build/bin/pbvr-render
    gpu/build/bin/bench_error_vs_time \
    gpu/build/bin/libbenchmark.so.1* gpu/stage/
 cp "$data/spx.inp" gpu/stage/data/
-cp scripts/gpu/run.sh gpu/stage/
+cp scripts/gpu/run.sh scripts/gpu/sweep.sh gpu/stage/
 # Cached reference images and converted VTK meshes for bench_error_vs_time
 # (made here: the GPU machine has no VTK, and references take CPU minutes).
 if [ -d gpu/refs ]; then cp -r gpu/refs gpu/stage/refs; fi
