@@ -20,6 +20,11 @@ namespace {
 
 using namespace std::string_literals;
 
+// In opacity-correct mode the TF and the view set the particle count and the
+// budget only caps it: a cap that binds biases the image, so the default is
+// one that only a runaway setting (a tiny unit distance) reaches.
+constexpr std::uint64_t kDefaultOpacityCap = 1'000'000'000;
+
 // --- strict number parsing: the whole token must parse, and be finite ---
 
 [[noreturn]] void throwBadValue(std::string_view option, std::string_view value,
@@ -240,8 +245,10 @@ const std::vector<OptionSpec>& optionTable() {
          }},
 
         {render, "--particles", "", "N",
-         "particle budget p_max; 6000000, 6e6, 6M and 1.5G all work (default: " +
-             numberText(defaults.particleBudget) + ")",
+         "particle budget p_max; 6000000, 6e6, 6M and 1.5G all work; with --density opacity "
+         "a cap on the candidates (default: " +
+             numberText(defaults.particleBudget) + ", with --density opacity " +
+             numberText(kDefaultOpacityCap) + ")",
          [](Options& o, std::string_view option, std::string_view value) {
            o.settings.particleBudget = parseCount(option, value);
          }},
@@ -536,6 +543,8 @@ Options parseOptions(const std::vector<std::string_view>& args) {
     seen.push_back(spec->name);
     if (options.help || options.version) return options;
   }
+  if (options.settings.density == DensityModel::OpacityCorrect && !contains(seen, "--particles"))
+    options.settings.particleBudget = kDefaultOpacityCap;
   checkCombinations(options, seen, positional);
   options.meshPath = positional.front();
   return options;
