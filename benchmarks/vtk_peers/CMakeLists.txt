@@ -24,3 +24,4 @@ target_compile_options(bench_vtk_peers PRIVATE -Wall -Wextra -Wpedantic)
 # The object factories (the OpenGL render window, the OpenGL PT mapper) are
 # registered by VTK's generated initialisers, not by linking alone.
 vtk_module_autoinit(TARGETS bench_vtk_peers MODULES ${VTK_LIBRARIES})
+target_include_directories(bench_vtk_peers PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)

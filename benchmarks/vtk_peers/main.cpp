@@ -29,6 +29,7 @@
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 
+#include "cli_text.hpp"
 #include "options.hpp"
 #include "pbvr/camera.hpp"
 #include "pbvr/image.hpp"
@@ -316,13 +317,6 @@ int run(const Options& options) {
   return 0;
 }
 
-// Scripts read stderr line by line: one failure, one line.
-void reportError(std::string message) {
-  std::replace_if(
-      message.begin(), message.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-  std::cerr << "bench_vtk_peers: error: " << message << std::endl;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -334,10 +328,10 @@ int main(int argc, char** argv) {
     }
     return run(options);
   } catch (const UsageError& error) {
-    reportError(error.what());
+    pbvr::tools::reportError("bench_vtk_peers", error.what());
     return 2;
   } catch (const std::exception& error) {
-    reportError(error.what());
+    pbvr::tools::reportError("bench_vtk_peers", error.what());
     return 1;
   }
 }

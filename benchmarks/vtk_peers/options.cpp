@@ -7,34 +7,20 @@
 #include <string_view>
 #include <system_error>
 
+#include "cli_text.hpp"
+
 namespace pbvr::peers {
 
 namespace {
 
 using namespace std::string_literals;
+using tools::parseWhole;
+using tools::split;
 
 [[noreturn]] void throwBadValue(std::string_view option, std::string_view value,
                                 std::string_view expected) {
   throw UsageError("bad value '"s.append(value) + "' for " + std::string(option) + ": expected " +
                    std::string(expected));
-}
-
-template <typename Number>
-bool parseWhole(std::string_view text, Number& value) {
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  return ec == std::errc{} && ptr == end;
-}
-
-std::vector<std::string_view> split(std::string_view text, char separator) {
-  std::vector<std::string_view> parts;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t end = text.find(separator, begin);
-    parts.push_back(text.substr(begin, end - begin));
-    if (end == std::string_view::npos) return parts;
-    begin = end + 1;
-  }
 }
 
 // Walks the arguments; every option takes its value(s) from the words after it.

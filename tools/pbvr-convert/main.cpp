@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cli_text.hpp"
 #include "pbvr/config.hpp"
 #include "pbvr/io.hpp"
 #include "pbvr/vtk/vtk_adapter.hpp"
@@ -142,12 +143,6 @@ int run(const Options& options) {
   return 0;
 }
 
-void reportError(std::string message) {
-  std::replace_if(
-      message.begin(), message.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-  std::cerr << "pbvr-convert: error: " << message << std::endl;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,10 +158,10 @@ int main(int argc, char** argv) {
     }
     return run(options);
   } catch (const UsageError& error) {
-    reportError(error.what());
+    pbvr::tools::reportError("pbvr-convert", error.what());
     return 2;
   } catch (const std::exception& error) {
-    reportError(error.what());
+    pbvr::tools::reportError("pbvr-convert", error.what());
     return 1;
   }
 }

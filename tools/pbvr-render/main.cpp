@@ -9,6 +9,7 @@
 #include <string>
 #include <system_error>
 
+#include "cli_text.hpp"
 #include "mesh_input.hpp"
 #include "options.hpp"
 #include "pbvr/config.hpp"
@@ -201,13 +202,6 @@ int run(const Options& options) {
   return 0;
 }
 
-// Scripts read stderr line by line: one failure, one line.
-void reportError(std::string message) {
-  std::replace_if(
-      message.begin(), message.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-  std::cerr << "pbvr-render: error: " << message << std::endl;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -224,13 +218,13 @@ int main(int argc, char** argv) {
     }
     return run(options);
   } catch (const UsageError& error) {
-    reportError(error.what());
+    pbvr::tools::reportError("pbvr-render", error.what());
     return 2;
   } catch (const std::exception& error) {
-    reportError(error.what());
+    pbvr::tools::reportError("pbvr-render", error.what());
     return 1;
   } catch (...) {
-    reportError("unknown exception");
+    pbvr::tools::reportError("pbvr-render", "unknown exception");
     return 1;
   }
 }

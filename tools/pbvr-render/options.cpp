@@ -11,6 +11,7 @@
 #include <system_error>
 #include <vector>
 
+#include "cli_text.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/transfer_function.hpp"
 
@@ -19,6 +20,8 @@ namespace pbvr::cli {
 namespace {
 
 using namespace std::string_literals;
+using tools::parseWhole;
+using tools::split;
 
 // In opacity-correct mode the TF and the view set the particle count and the
 // budget only caps it: a cap that binds biases the image, so the default is
@@ -31,13 +34,6 @@ constexpr std::uint64_t kDefaultOpacityCap = 1'000'000'000;
                                 std::string_view expected) {
   throw UsageError("bad value '"s.append(value) + "' for " + std::string(option) + ": expected " +
                    std::string(expected));
-}
-
-template <typename Number>
-bool parseWhole(std::string_view text, Number& value) {
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  return ec == std::errc{} && ptr == end;
 }
 
 double parseDouble(std::string_view option, std::string_view text,
@@ -59,17 +55,6 @@ Integer parseInteger(std::string_view option, std::string_view text, std::string
   Integer value = 0;
   if (!parseWhole(text, value)) throwBadValue(option, text, expected);
   return value;
-}
-
-std::vector<std::string_view> split(std::string_view text, char separator) {
-  std::vector<std::string_view> parts;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t end = text.find(separator, begin);
-    parts.push_back(text.substr(begin, end - begin));
-    if (end == std::string_view::npos) return parts;
-    begin = end + 1;
-  }
 }
 
 /// `count` numbers separated by `separator`; a bad part is reported with the whole value.
