@@ -118,10 +118,17 @@ PBVR_HD inline double cellDensityBound(const ProjectionView& v, const CellInView
 /// `distance` from the eye: keep it when u * bound < sigma_u * w.
 PBVR_HD inline bool keepCandidate(const ProjectionView& v, double bound, float alpha, float depth,
                                   float distance, float u) {
-  const double sigma = unitExtinction(alpha);
   const double z = depth;
   const double w = v.orthographic ? 1.0 : static_cast<double>(distance) / (z * z * z);
-  return static_cast<double>(u) * bound < sigma * w;
+  const double threshold = static_cast<double>(u) * bound;
+  // Squeeze: a <= -ln(1 - a) <= a / (1 - a), so most candidates are decided
+  // without the logarithm.
+  const float clamped =
+      alpha < kMaxCorrectOpacity ? (alpha > 0.0f ? alpha : 0.0f) : kMaxCorrectOpacity;
+  const double a = clamped;
+  if (threshold < a * w) return true;
+  if (threshold * (1.0 - a) >= a * w) return false;
+  return threshold < unitExtinction(alpha) * w;
 }
 
 }  // namespace pbvr::detail
