@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <new>
 #include <string>
 
 #include "cpu/parallel_for.hpp"
@@ -246,11 +247,9 @@ ReferencePixels renderReferencePixels(const Scene& scene, const TransferFunction
 
 namespace pbvr {
 
-Image renderReference(const Scene& scene, const TransferFunction& tf, const Camera& camera,
-                      const RenderSettings& settings, const ReferenceSettings& reference,
-                      ReferenceStats* stats) {
-  const detail::ReferencePixels pixels =
-      detail::renderReferencePixels(scene, tf, camera, settings, reference, stats);
+namespace {
+
+Image toImage(const detail::ReferencePixels& pixels) {
   Image image(pixels.width, pixels.height);
   for (std::size_t i = 0; i < pixels.rgba.size(); ++i) {
     const auto& p = pixels.rgba[i];
@@ -258,6 +257,27 @@ Image renderReference(const Scene& scene, const TransferFunction& tf, const Came
                        static_cast<float>(p[3])};
   }
   return image;
+}
+
+}  // namespace
+
+Image renderReference(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                      const RenderSettings& settings, const ReferenceSettings& reference,
+                      ReferenceStats* stats) {
+  try {
+    const detail::ReferencePixels pixels =
+        detail::renderReferencePixels(scene, tf, camera, settings, reference, stats);
+    return toImage(pixels);
+  } catch (const std::bad_alloc&) {
+    // Pixels in double and in float, plus per-tile scratch and the cell bins.
+    const std::uint64_t bytes = static_cast<std::uint64_t>(settings.width) * settings.height *
+                                (4 * sizeof(double) + sizeof(Rgba));
+    throw OutOfMemoryError("the " + std::to_string(settings.width) + "x" +
+                           std::to_string(settings.height) + " reference image needs about " +
+                           std::to_string(bytes >> 20) +
+                           " MiB of host memory for its pixels, which could not be allocated; "
+                           "lower the image size");
+  }
 }
 
 }  // namespace pbvr
