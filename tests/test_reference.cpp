@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "cpu/system_memory.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/image_metrics.hpp"
 #include "pbvr/reference.hpp"
@@ -464,6 +465,12 @@ TEST(Reference, RejectsInvalidInput) {
   Camera badCamera = camera;
   badCamera.target = badCamera.eye;
   EXPECT_THROW(renderReference(scene, tf, badCamera, good), InvalidArgumentError);
+  // The largest image: refused before anything is allocated where it cannot
+  // fit (on a machine with 48 GiB or more it would render, for hours).
+  RenderSettings huge = good;
+  huge.width = huge.height = 32768;
+  if (detail::physicalMemoryBytes() < 32768ull * 32768 * 48)
+    EXPECT_THROW(renderReference(scene, tf, camera, huge), OutOfMemoryError);
 }
 
 }  // namespace

@@ -1,6 +1,4 @@
 // pbvr: the CPU backend: the core functions launched over threads.
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -15,6 +13,7 @@
 #include "core/particle.hpp"
 #include "core/superimpose.hpp"
 #include "cpu/parallel_for.hpp"
+#include "cpu/system_memory.hpp"
 #include "pbvr/error.hpp"
 
 namespace pbvr::detail {
@@ -27,13 +26,6 @@ inline void atomicMin(std::uint64_t& target, std::uint64_t value) {
   while (value < current &&
          !slot.compare_exchange_weak(current, value, std::memory_order_relaxed)) {
   }
-}
-
-/// Installed memory in bytes, 0 where the system does not say.
-std::uint64_t physicalMemoryBytes() {
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long pageSize = sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && pageSize > 0 ? static_cast<std::uint64_t>(pages) * pageSize : 0;
 }
 
 class StageTimer {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "cpu/parallel_for.hpp"
+#include "cpu/system_memory.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/reference.hpp"
 #include "reference/ray_integrator.hpp"
@@ -264,19 +265,26 @@ Image toImage(const detail::ReferencePixels& pixels) {
 Image renderReference(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                       const RenderSettings& settings, const ReferenceSettings& reference,
                       ReferenceStats* stats) {
+  // Pixels in double and in float; per-tile scratch and cell bins are small.
+  const std::uint64_t bytes = static_cast<std::uint64_t>(settings.width) * settings.height *
+                              (4 * sizeof(double) + sizeof(Rgba));
+  const auto tooLarge = [&](const std::string& why) {
+    return OutOfMemoryError("the " + std::to_string(settings.width) + "x" +
+                            std::to_string(settings.height) + " reference image needs about " +
+                            std::to_string(bytes >> 20) + " MiB of host memory for its pixels, " +
+                            why + "; lower the image size");
+  };
+  // With overcommit, an allocation beyond physical memory may succeed and the
+  // process be killed when the pixels are first written: refuse it first.
+  const std::uint64_t physical = detail::physicalMemoryBytes();
+  if (physical > 0 && bytes > physical)
+    throw tooLarge("more than the machine's " + std::to_string(physical >> 20) + " MiB");
   try {
     const detail::ReferencePixels pixels =
         detail::renderReferencePixels(scene, tf, camera, settings, reference, stats);
     return toImage(pixels);
   } catch (const std::bad_alloc&) {
-    // Pixels in double and in float, plus per-tile scratch and the cell bins.
-    const std::uint64_t bytes = static_cast<std::uint64_t>(settings.width) * settings.height *
-                                (4 * sizeof(double) + sizeof(Rgba));
-    throw OutOfMemoryError("the " + std::to_string(settings.width) + "x" +
-                           std::to_string(settings.height) + " reference image needs about " +
-                           std::to_string(bytes >> 20) +
-                           " MiB of host memory for its pixels, which could not be allocated; "
-                           "lower the image size");
+    throw tooLarge("which could not be allocated");
   }
 }
 
