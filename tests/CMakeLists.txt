@@ -10,6 +10,7 @@ set(PBVR_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder
 add_executable(pbvr_tests
   test_budget.cpp
   test_convergence.cpp
+  test_cpu_binning.cpp
   test_emission.cpp
   test_image_metrics.cpp
   test_io.cpp

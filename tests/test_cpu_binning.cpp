@@ -1,0 +1,225 @@
+// The CPU backend against a straightforward serial implementation of the
+// pipeline it started from: per-cell budget, every candidate of every cell in
+// cell order with a plain minimum into one subpixel buffer, superimposing and
+// the Gaussian. The backend reorganises the work (threads, screen tiles,
+// passes) for speed; the image and the particle counts must stay bit-for-bit
+// the same for every setting.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "backend.hpp"
+#include "core/budget.hpp"
+#include "core/key.hpp"
+#include "core/particle.hpp"
+#include "core/superimpose.hpp"
+#include "frame_plan.hpp"
+#include "pbvr/camera.hpp"
+#include "pbvr/renderer.hpp"
+#include "pbvr/transfer_function.hpp"
+#include "support/scenes.hpp"
+
+namespace pbvr {
+namespace {
+
+struct ReferenceFrame {
+  Image image;
+  std::uint64_t generated = 0, emitted = 0, projected = 0;
+};
+
+ReferenceFrame renderSerially(const Scene& scene, const detail::FramePlan& plan) {
+  using namespace detail;
+  const TfView tf = plan.tfView(plan.tfTable->data());
+  const std::int64_t cells = scene.cellCount();
+  std::vector<Rgba> vertexColor;
+  if (plan.classification == kPre)
+    for (const float s : scene.scalar()) vertexColor.push_back(classifyVertex(tf, s));
+  const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
+                                    plan.density};
+  std::vector<double> bound(static_cast<std::size_t>(cells), 0.0);
+  SceneView view{scene.px().data(),     scene.py().data(),  scene.pz().data(), scene.tets().data(),
+                 scene.scalar().data(), vertexColor.data(), nullptr,           cells};
+  const double* volume = scene.cellVolume().data();
+
+  std::vector<std::uint64_t> counts(static_cast<std::size_t>(cells));
+  if (plan.density == kOpacityDensity) {
+    Sum128 sum;
+    for (std::int64_t c = 0; c < cells; ++c) {
+      bound[c] = volume[c] > 0.0 ? opacityCellBound(view, c, particleFrame) : 0.0;
+      sum.add(fixedMean(opacityCellMean(volume[c], bound[c], plan.candidatesPerBoundVolume)));
+    }
+    const double scale = budgetScale(fixedTotal(sum.hi, sum.lo), plan.particleBudget);
+    for (std::int64_t c = 0; c < cells; ++c)
+      counts[c] =
+          poissonCount(opacityCellMean(volume[c], bound[c], plan.candidatesPerBoundVolume) * scale,
+                       plan.seed, static_cast<std::uint64_t>(c));
+  } else {
+    for (std::int64_t c = 0; c < cells; ++c)
+      counts[c] = cellParticleCount(volume[c] * plan.particlesPerVolume, plan.seed,
+                                    static_cast<std::uint64_t>(c));
+  }
+  view.cellBound = bound.data();
+
+  ReferenceFrame out;
+  std::vector<std::uint64_t> keys(plan.subpixelCount(), kEmptyKey);
+  for (std::int64_t c = 0; c < cells; ++c) {
+    const CellData cell = loadCell(view, c, plan.classification, plan.density);
+    for (std::uint64_t k = 0; k < counts[c]; ++k) {
+      const ParticleResult p =
+          sampleParticle(cell, particleFrame, static_cast<std::uint64_t>(c), k);
+      out.emitted += p.emitted;
+      if (!p.inView) continue;
+      ++out.projected;
+      keys[p.subpixel] = std::min(keys[p.subpixel], p.key);
+    }
+    out.generated += counts[c];
+  }
+
+  SuperimposeView superimpose = plan.superimpose;
+  superimpose.tf = tf;
+  std::vector<Rgba> unfiltered(static_cast<std::size_t>(plan.width) * plan.height);
+  for (int y = 0; y < plan.height; ++y)
+    for (int x = 0; x < plan.width; ++x)
+      unfiltered[static_cast<std::size_t>(y) * plan.width + x] =
+          superimposePixel(keys.data(), superimpose, x, y);
+  out.image = Image(plan.width, plan.height);
+  for (int y = 0; y < plan.height; ++y)
+    for (int x = 0; x < plan.width; ++x)
+      out.image.at(x, y) = plan.gaussian
+                               ? gaussianPixel(unfiltered.data(), plan.width, plan.height, x, y)
+                               : unfiltered[static_cast<std::size_t>(y) * plan.width + x];
+  return out;
+}
+
+/// The first pixel whose bits differ, or -1.
+std::int64_t firstDifference(const Image& a, const Image& b) {
+  if (a.pixels.size() != b.pixels.size()) return 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const Rgba &p = a.pixels[i], &q = b.pixels[i];
+    if (std::memcmp(&p, &q, sizeof(Rgba)) != 0) return static_cast<std::int64_t>(i);
+  }
+  return -1;
+}
+
+enum class View { Framed, Inside, Orthographic, Away };
+
+struct BinningCase {
+  std::string name;
+  DensityModel density = DensityModel::Paper;
+  Classification classification = Classification::Post;
+  int level = 2;
+  bool depthEnhancement = false;
+  bool gaussian = false;
+  View view = View::Framed;
+  std::uint64_t budget = 300'000;
+  int width = 160, height = 120;
+};
+
+void PrintTo(const BinningCase& c, std::ostream* out) {
+  *out << c.name;
+}
+
+std::vector<BinningCase> binningCases() {
+  using D = DensityModel;
+  using C = Classification;
+  return {
+      {"paper_post_l1", D::Paper, C::Post, 1},
+      {"paper_post_l2", D::Paper, C::Post, 2},
+      {"paper_post_l3", D::Paper, C::Post, 3},
+      {"paper_post_l4", D::Paper, C::Post, 4},
+      {"paper_pre_l3_depth", D::Paper, C::Pre, 3, true},
+      {"paper_pixel_l2_gaussian", D::Paper, C::Pixel, 2, false, true},
+      {"paper_post_l3_inside_the_mesh", D::Paper, C::Post, 3, false, false, View::Inside},
+      {"paper_post_l2_odd_size", D::Paper, C::Post, 2, false, false, View::Framed, 300'000, 161,
+       97},
+      {"opacity_post_l1", D::OpacityCorrect, C::Post, 1},
+      {"opacity_post_l4", D::OpacityCorrect, C::Post, 4},
+      {"opacity_pre_l2_gaussian", D::OpacityCorrect, C::Pre, 2, false, true},
+      {"opacity_pixel_l3_depth_gaussian", D::OpacityCorrect, C::Pixel, 3, true, true},
+      {"opacity_post_l3_inside_the_mesh", D::OpacityCorrect, C::Post, 3, false, false, View::Inside,
+       1ull << 30},
+      {"opacity_post_l2_orthographic", D::OpacityCorrect, C::Post, 2, false, false,
+       View::Orthographic},
+      {"opacity_post_l2_budget_binds", D::OpacityCorrect, C::Post, 2, false, false, View::Framed,
+       40'000},
+      {"opacity_post_l2_looking_away", D::OpacityCorrect, C::Post, 2, false, false, View::Away},
+  };
+}
+
+struct BinningScene {
+  Scene scene{test::spxMesh().view(), "density"};
+  TransferFunction tf = TransferFunction::preset("rainbow", 0.8f);
+  BinningScene() { tf.setRange(scene.scalarMin(), scene.scalarMax()); }
+
+  RenderSettings settings(const BinningCase& c) const {
+    RenderSettings s;
+    s.width = c.width;
+    s.height = c.height;
+    s.subpixelLevel = c.level;
+    s.particleBudget = c.budget;
+    s.density = c.density;
+    s.unitDistance = 0.05 * scene.bounds().radius();
+    s.classification = c.classification;
+    s.depthEnhancement = c.depthEnhancement;
+    s.gaussian = c.gaussian;
+    s.seed = 11;
+    return s;
+  }
+
+  Camera camera(const BinningCase& c) const {
+    const double aspect = static_cast<double>(c.width) / c.height;
+    Camera camera = Camera::frame(
+        scene.bounds(), aspect, 30.0, 20.0, 30.0,
+        c.view == View::Orthographic ? Projection::Orthographic : Projection::Perspective);
+    if (c.view == View::Inside) {
+      // A quarter of the way from the centre to the framing eye: most of the
+      // mesh is behind the camera, beside the image or nearer than the near plane.
+      for (int k = 0; k < 3; ++k)
+        camera.eye[k] = camera.target[k] + 0.25 * (camera.eye[k] - camera.target[k]);
+      camera.nearPlane = 0.02 * scene.bounds().radius();
+    } else if (c.view == View::Away) {
+      for (int k = 0; k < 3; ++k) camera.target[k] = 2.0 * camera.eye[k] - camera.target[k];
+    }
+    return camera;
+  }
+};
+
+class CpuBinning : public ::testing::TestWithParam<BinningCase> {};
+
+TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
+  static const BinningScene s;
+  const BinningCase& c = GetParam();
+  RenderSettings settings = s.settings(c);
+  const Camera camera = s.camera(c);
+  const ReferenceFrame expected =
+      renderSerially(s.scene, detail::makeFramePlan(s.scene, s.tf, camera, settings));
+  if (c.view != View::Away) ASSERT_GT(expected.projected, 1000u);
+  // Paper mode tests the opacity first, so its emitted particles outside the
+  // view are counted; opacity-correct mode projects first.
+  if (c.view == View::Inside && c.density == DensityModel::Paper)
+    ASSERT_GT(expected.emitted - expected.projected, 1000u);
+
+  Renderer renderer(BackendKind::Cpu);
+  for (const int threads : {1, 2, 5}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    settings.threads = threads;
+    const Frame frame = renderer.render(s.scene, s.tf, camera, settings);
+    EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
+    EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
+    EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
+    EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, CpuBinning, ::testing::ValuesIn(binningCases()),
+                         [](const ::testing::TestParamInfo<BinningCase>& info) {
+                           return info.param.name;
+                         });
+
+}  // namespace
+}  // namespace pbvr
