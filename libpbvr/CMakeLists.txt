@@ -16,6 +16,8 @@ add_library(pbvr STATIC
   src/stats.cpp
   src/transfer_function.cpp
   src/cpu/cpu_backend.cpp
+  src/cpu/host_buffer.cpp
+  src/cpu/tile_bins.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp
   src/io/pfm_format.cpp

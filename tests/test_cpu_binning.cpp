@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -189,6 +190,16 @@ struct BinningScene {
   }
 };
 
+/// What Renderer::render does around the backend.
+Frame renderWithBackend(detail::Backend& backend, const BinningScene& s, const Camera& camera,
+                        const RenderSettings& settings) {
+  const detail::FramePlan plan = detail::makeFramePlan(s.scene, s.tf, camera, settings);
+  Frame frame;
+  frame.image = Image(settings.width, settings.height);
+  backend.render(s.scene, plan, frame);
+  return frame;
+}
+
 class CpuBinning : public ::testing::TestWithParam<BinningCase> {};
 
 TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
@@ -204,15 +215,21 @@ TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
   if (c.view == View::Inside && c.density == DensityModel::Paper)
     ASSERT_GT(expected.emitted - expected.projected, 1000u);
 
-  Renderer renderer(BackendKind::Cpu);
-  for (const int threads : {1, 2, 5}) {
-    SCOPED_TRACE(std::to_string(threads) + " threads");
-    settings.threads = threads;
-    const Frame frame = renderer.render(s.scene, s.tf, camera, settings);
-    EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
-    EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
-    EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
-    EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
+  // The backend's own pass size (one pass here), and passes of 7919
+  // candidates: a prime, so that passes split cells and generation chunks.
+  for (const std::uint64_t passCandidates : {std::uint64_t{0}, std::uint64_t{7919}}) {
+    const std::unique_ptr<detail::Backend> backend = detail::makeCpuBackend(passCandidates);
+    for (const int threads : {1, 2, 5}) {
+      SCOPED_TRACE(
+          std::to_string(threads) + " threads, passes of " +
+          (passCandidates == 0 ? std::string("any size") : std::to_string(passCandidates)));
+      settings.threads = threads;
+      const Frame frame = renderWithBackend(*backend, s, camera, settings);
+      EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
+      EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
+      EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
+      EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
+    }
   }
 }
 

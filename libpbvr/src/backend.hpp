@@ -56,7 +56,9 @@ class Backend {
   virtual void render(const Scene& scene, const FramePlan& plan, Frame& frame) = 0;
 };
 
-std::unique_ptr<Backend> makeCpuBackend();
+/// `passCandidates`: candidates the CPU backend bins per pass, 0 for its own
+/// choice (tests pass small numbers to make several passes).
+std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates = 0);
 /// Throws BackendUnavailableError when not compiled in or no device exists.
 std::unique_ptr<Backend> makeCudaBackend();
 int cudaDeviceCount();

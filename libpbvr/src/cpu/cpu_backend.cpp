@@ -1,11 +1,15 @@
 // pbvr: the CPU backend: the core functions launched over threads.
-#include <unistd.h>
-
+//
+// Generation runs over candidates, not cells (a cell's candidates may be
+// split between threads), and bins each projected particle by screen tile;
+// resolving clears, min-reduces and superimposes one tile per thread
+// (cpu/tile_bins.hpp). A frame with more candidates than one pass may bin
+// runs several passes over consecutive ranges of them.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <mutex>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -14,36 +18,43 @@
 #include "core/key.hpp"
 #include "core/particle.hpp"
 #include "core/superimpose.hpp"
+#include "cpu/host_buffer.hpp"
 #include "cpu/parallel_for.hpp"
+#include "cpu/tile_bins.hpp"
 #include "pbvr/error.hpp"
 
 namespace pbvr::detail {
 namespace {
 
-/// Atomic minimum on a plain uint64 (C++20 atomic_ref; no fetch_min before C++26).
-inline void atomicMin(std::uint64_t& target, std::uint64_t value) {
-  std::atomic_ref<std::uint64_t> slot(target);
-  std::uint64_t current = slot.load(std::memory_order_relaxed);
-  while (value < current &&
-         !slot.compare_exchange_weak(current, value, std::memory_order_relaxed)) {
-  }
-}
+// Candidates per generation chunk: about a millisecond of work, so that the
+// dynamic schedule balances cells whose counts differ by orders of magnitude.
+constexpr std::int64_t kGenerateGrain = 1 << 14;
+// Candidates binned per pass at most (12 bytes each: 192 MiB of bins), and at
+// most an eighth of the machine's memory; more make several passes.
+constexpr std::uint64_t kMaxPassCandidates = 1ull << 24;
+constexpr std::uint64_t kMinPassCandidates = 1ull << 20;
 
-/// Installed memory in bytes, 0 where the system does not say.
-std::uint64_t physicalMemoryBytes() {
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long pageSize = sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && pageSize > 0 ? static_cast<std::uint64_t>(pages) * pageSize : 0;
+std::uint64_t defaultPassCandidates() {
+  const std::uint64_t share = physicalMemoryBytes() / 8 / 12;
+  return share == 0 ? kMaxPassCandidates
+                    : std::clamp(share, kMinPassCandidates, kMaxPassCandidates);
 }
 
 class StageTimer {
  public:
   explicit StageTimer(FrameStats& stats) : stats_(stats), last_(Clock::now()) {}
+  /// Adds the time since the last lap to `stage` (a stage repeated by passes
+  /// keeps one entry).
   void lap(const char* stage) {
     const auto now = Clock::now();
-    stats_.stageMs.emplace_back(stage,
-                                std::chrono::duration<double, std::milli>(now - last_).count());
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
     last_ = now;
+    for (auto& [name, total] : stats_.stageMs)
+      if (name == stage) {
+        total += ms;
+        return;
+      }
+    stats_.stageMs.emplace_back(stage, ms);
   }
 
  private:
@@ -54,6 +65,9 @@ class StageTimer {
 
 class CpuBackend final : public Backend {
  public:
+  explicit CpuBackend(std::uint64_t passCandidates)
+      : passCandidates_(passCandidates > 0 ? passCandidates : defaultPassCandidates()) {}
+
   BackendKind kind() const override { return BackendKind::Cpu; }
 
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
@@ -79,83 +93,55 @@ class CpuBackend final : public Backend {
       opacityBudget(scene, plan, particleFrame, threads, frame.stats);
     else
       paperBudget(scene, plan, threads, frame.stats);
+    // Where each cell's candidates start in the frame's sequence of them.
+    firstCandidate_.resize(static_cast<std::size_t>(cells) + 1);
+    firstCandidate_[0] = 0;
+    for (std::int64_t c = 0; c < cells; ++c)
+      firstCandidate_[c + 1] = firstCandidate_[c] + counts_[c];
     timer.lap("budget");
 
-    const std::uint64_t subpixels = plan.subpixelCount();
-    if (subpixels > keyCapacity_) {
-      // Checked against physical memory first: with overcommit, an allocation
-      // far beyond it can succeed and the process be killed while clearing.
-      const std::uint64_t keyBytes = subpixels * sizeof(std::uint64_t);
-      const std::uint64_t imageBytes = frame.image.pixels.size() * sizeof(Rgba);
-      const std::uint64_t physical = physicalMemoryBytes();
-      const std::string estimate =
-          "the subpixel buffer needs " + std::to_string(keyBytes >> 20) + " MiB of host memory";
-      if (physical > 0 && keyBytes + imageBytes > physical)
-        throw OutOfMemoryError(estimate + ", more than the machine's " +
-                               std::to_string(physical >> 20) +
-                               " MiB; lower the image size or the subpixel level");
-      // Default-initialised (no zero fill): the clear below writes every key.
-      keys_.reset();
-      keyCapacity_ = 0;
-      try {
-        keys_.reset(new std::uint64_t[subpixels]);
-      } catch (const std::bad_alloc&) {
-        throw OutOfMemoryError(estimate +
-                               ", which could not be allocated; lower the image size or the "
-                               "subpixel level");
-      }
-      keyCapacity_ = subpixels;
-    }
-    std::uint64_t* keys = keys_.get();
-    parallelFor(threads, static_cast<std::int64_t>(subpixels), 1 << 20,
-                [&](std::int64_t begin, std::int64_t end) {
-                  std::fill(keys + begin, keys + end, kEmptyKey);
-                });
-    timer.lap("clear");
+    const std::uint64_t candidates = firstCandidate_[static_cast<std::size_t>(cells)];
+    const std::uint64_t perPass = std::max<std::uint64_t>(std::min(candidates, passCandidates_), 1);
+    const std::uint64_t passes = std::max<std::uint64_t>((candidates + perPass - 1) / perPass, 1);
+    const int writers =
+        std::max(workerCount(threads, static_cast<std::int64_t>(perPass), kGenerateGrain), 1);
+    const TileLayout layout =
+        planTiles(plan.projection.widthSub, plan.projection.heightSub, plan.level, writers);
+    reserveBuffers(layout, writers, perPass, frame.image);
 
     const SceneView view{scene.px().data(),   scene.py().data(),     scene.pz().data(),
                          scene.tets().data(), scene.scalar().data(), vertexColor_.data(),
                          cellBound_.data(),   scene.cellCount()};
-    std::atomic<std::uint64_t> generated{0}, emitted{0}, projected{0};
-    parallelFor(threads, cells, 256, [&](std::int64_t begin, std::int64_t end) {
-      std::uint64_t localGenerated = 0, localEmitted = 0, localProjected = 0;
-      for (std::int64_t c = begin; c < end; ++c) {
-        const std::uint64_t count = counts_[c];
-        if (count == 0) continue;
-        const CellData cell = loadCell(view, c, plan.classification, plan.density);
-        for (std::uint64_t k = 0; k < count; ++k) {
-          const ParticleResult p =
-              sampleParticle(cell, particleFrame, static_cast<std::uint64_t>(c), k);
-          localEmitted += p.emitted;
-          if (!p.inView) continue;
-          ++localProjected;
-          atomicMin(keys[p.subpixel], p.key);
-        }
-        localGenerated += count;
-      }
-      generated += localGenerated;
-      emitted += localEmitted;
-      projected += localProjected;
-    });
-    frame.stats.particlesGenerated = generated;
-    frame.stats.particlesEmitted = emitted;
-    frame.stats.particlesProjected = projected;
-    timer.lap("generate");
-
     SuperimposeView superimpose = plan.superimpose;
     superimpose.tf = tf;
-    Image& image = frame.image;
-    std::vector<Rgba>& target = plan.gaussian ? unfiltered_ : image.pixels;
-    target.resize(image.pixels.size());
-    parallelFor(threads, plan.height, 8, [&](std::int64_t begin, std::int64_t end) {
-      for (std::int64_t y = begin; y < end; ++y)
-        for (int x = 0; x < plan.width; ++x)
-          target[static_cast<std::size_t>(y) * plan.width + x] =
-              superimposePixel(keys, superimpose, x, static_cast<int>(y));
-    });
-    timer.lap("superimpose");
+    std::vector<Rgba>& target = plan.gaussian ? unfiltered_ : frame.image.pixels;
+    target.resize(frame.image.pixels.size());
+    std::atomic<std::uint64_t> emitted{0}, projected{0};
+    for (std::uint64_t pass = 0; pass < passes; ++pass) {
+      const std::uint64_t begin = pass * perPass;
+      const std::uint64_t end = std::min(candidates, begin + perPass);
+      bins_.prepare(layout, writers, perPass);
+      parallelForWorkers(threads, static_cast<std::int64_t>(end - begin), kGenerateGrain,
+                         [&](int worker, std::int64_t chunkBegin, std::int64_t chunkEnd) {
+                           std::uint64_t chunkEmitted = 0, chunkProjected = 0;
+                           generate(view, plan, particleFrame,
+                                    begin + static_cast<std::uint64_t>(chunkBegin),
+                                    begin + static_cast<std::uint64_t>(chunkEnd),
+                                    bins_.writer(worker), chunkEmitted, chunkProjected);
+                           emitted += chunkEmitted;
+                           projected += chunkProjected;
+                         });
+      bins_.seal();
+      timer.lap("generate");
+      resolve(plan, layout, superimpose, threads, pass == 0, pass + 1 == passes, target);
+      timer.lap("resolve");
+    }
+    frame.stats.particlesGenerated = candidates;
+    frame.stats.particlesEmitted = emitted;
+    frame.stats.particlesProjected = projected;
 
     if (plan.gaussian) {
+      Image& image = frame.image;
       parallelFor(threads, plan.height, 8, [&](std::int64_t begin, std::int64_t end) {
         for (std::int64_t y = begin; y < end; ++y)
           for (int x = 0; x < plan.width; ++x)
@@ -167,6 +153,78 @@ class CpuBackend final : public Backend {
   }
 
  private:
+  /// Candidates [begin, end) of the frame: sampled, and the projected ones binned.
+  void generate(const SceneView& view, const FramePlan& plan, const ParticleFrame& particleFrame,
+                std::uint64_t begin, std::uint64_t end, TileBins::Writer& writer,
+                std::uint64_t& emitted, std::uint64_t& projected) const {
+    const std::uint64_t* first = firstCandidate_.data();
+    const std::int64_t cells = view.cellCount;
+    // The cell that holds candidate `begin`: the last one starting at or before it.
+    std::int64_t c = std::upper_bound(first, first + cells + 1, begin) - first - 1;
+    for (std::uint64_t g = begin; g < end; ++c) {
+      if (first[c + 1] == first[c]) continue;
+      const CellData cell = loadCell(view, c, plan.classification, plan.density);
+      const std::uint64_t last = std::min(first[c + 1], end) - first[c];
+      for (std::uint64_t k = g - first[c]; k < last; ++k) {
+        const ParticleResult p =
+            sampleParticle(cell, particleFrame, static_cast<std::uint64_t>(c), k);
+        emitted += p.emitted;
+        if (!p.inView) continue;
+        ++projected;
+        writer.push(p.subpixel, p.key);
+      }
+      g = first[c] + last;
+    }
+  }
+
+  /// Per tile: clears its keys (first pass), reduces its bin into them and
+  /// superimposes its pixel rows (last pass).
+  void resolve(const FramePlan& plan, const TileLayout& layout, const SuperimposeView& superimpose,
+               int threads, bool firstPass, bool lastPass, std::vector<Rgba>& target) {
+    std::uint64_t* keys = keys_.data();
+    const std::uint64_t pixelRowsPerTile =
+        layout.rowsPerTile / static_cast<std::uint64_t>(plan.level);
+    parallelFor(
+        threads, static_cast<std::int64_t>(layout.tileCount), 1,
+        [&](std::int64_t begin, std::int64_t end) {
+          for (std::int64_t tile = begin; tile < end; ++tile) {
+            const std::uint64_t offset = static_cast<std::uint64_t>(tile) * layout.subpixelsPerTile;
+            std::uint64_t* tileKeys = keys + offset;
+            if (firstPass)
+              std::fill(tileKeys,
+                        tileKeys + std::min(layout.subpixelsPerTile, layout.subpixels - offset),
+                        kEmptyKey);
+            bins_.reduceInto(static_cast<std::uint64_t>(tile), tileKeys);
+            if (!lastPass) continue;
+            const std::uint64_t rowBegin = static_cast<std::uint64_t>(tile) * pixelRowsPerTile;
+            const std::uint64_t rowEnd = std::min<std::uint64_t>(
+                rowBegin + pixelRowsPerTile, static_cast<std::uint64_t>(plan.height));
+            for (std::uint64_t y = rowBegin; y < rowEnd; ++y)
+              for (int x = 0; x < plan.width; ++x)
+                target[y * static_cast<std::uint64_t>(plan.width) + static_cast<std::uint64_t>(x)] =
+                    superimposePixel(keys, superimpose, x, static_cast<int>(y));
+          }
+        });
+  }
+
+  /// The subpixel keys and the tile bins, after checking that they fit the
+  /// machine: with overcommit, an allocation far beyond physical memory can
+  /// succeed and the process be killed while it is first written.
+  void reserveBuffers(const TileLayout& layout, int writers, std::uint64_t perPass,
+                      const Image& image) {
+    const std::uint64_t keyBytes = layout.subpixels * sizeof(std::uint64_t);
+    const std::uint64_t binBytes = TileBins::bytesFor(layout, writers, perPass);
+    const std::uint64_t imageBytes = image.pixels.size() * sizeof(Rgba);
+    const std::uint64_t physical = physicalMemoryBytes();
+    if (physical > 0 && keyBytes + binBytes + imageBytes > physical)
+      throw OutOfMemoryError("the subpixel buffer (" + std::to_string(keyBytes >> 20) +
+                             " MiB) and its tile bins (" + std::to_string(binBytes >> 20) +
+                             " MiB) need more than the machine's " +
+                             std::to_string(physical >> 20) +
+                             " MiB of host memory; lower the image size or the subpixel level");
+    keys_.reserve(layout.subpixels, "the subpixel buffer");
+  }
+
   void paperBudget(const Scene& scene, const FramePlan& plan, int threads, FrameStats& stats) {
     const double* volume = scene.cellVolume().data();
     parallelFor(threads, scene.cellCount(), 4096, [&](std::int64_t begin, std::int64_t end) {
@@ -211,19 +269,21 @@ class CpuBackend final : public Backend {
     stats.densityScale = scale;
   }
 
+  const std::uint64_t passCandidates_;
   // Kept between frames so that a steady stream of frames does not reallocate.
   std::vector<std::uint64_t> counts_;
+  std::vector<std::uint64_t> firstCandidate_;  // per cell + 1
   std::vector<double> cellBound_;
   std::vector<Rgba> vertexColor_;
-  std::unique_ptr<std::uint64_t[]> keys_;
-  std::uint64_t keyCapacity_ = 0;
+  HostBuffer<std::uint64_t> keys_;
+  TileBins bins_;
   std::vector<Rgba> unfiltered_;
 };
 
 }  // namespace
 
-std::unique_ptr<Backend> makeCpuBackend() {
-  return std::make_unique<CpuBackend>();
+std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates) {
+  return std::make_unique<CpuBackend>(passCandidates);
 }
 
 }  // namespace pbvr::detail

@@ -4,7 +4,8 @@
 // [0, n) on `threads` threads; chunks are handed out dynamically, because cell
 // sizes (and so per-cell work) vary by orders of magnitude. Results must not
 // depend on which thread runs a chunk: every body here writes either disjoint
-// outputs or atomic minima.
+// outputs or into per-thread state whose merge does not depend on the order.
+// parallelForWorkers passes the thread's number too, for such state.
 #pragma once
 
 #include <algorithm>
@@ -23,23 +24,32 @@ inline int resolveThreadCount(int requested) {
   return hardware > 0 ? static_cast<int>(hardware) : 1;
 }
 
-template <typename Body>
-void parallelFor(int threads, std::int64_t n, std::int64_t grain, const Body& body) {
-  if (n <= 0) return;
+/// The number of threads parallelFor(threads, n, grain, ...) starts at most.
+inline int workerCount(int threads, std::int64_t n, std::int64_t grain) {
+  if (n <= 0) return 0;
   grain = std::max<std::int64_t>(grain, 1);
-  const std::int64_t chunks = (n + grain - 1) / grain;
-  const int workers = static_cast<int>(std::min<std::int64_t>(threads, chunks));
-  if (workers <= 1) {
-    body(std::int64_t{0}, n);
+  return static_cast<int>(std::min<std::int64_t>(std::max(threads, 1), (n + grain - 1) / grain));
+}
+
+/// body(worker, begin, end), worker in [0, workerCount(threads, n, grain)):
+/// no two chunks with the same worker number run at the same time.
+template <typename Body>
+void parallelForWorkers(int threads, std::int64_t n, std::int64_t grain, const Body& body) {
+  const int workers = workerCount(threads, n, grain);
+  if (workers == 0) return;
+  grain = std::max<std::int64_t>(grain, 1);
+  if (workers == 1) {
+    body(0, std::int64_t{0}, n);
     return;
   }
+  const std::int64_t chunks = (n + grain - 1) / grain;
   std::atomic<std::int64_t> nextChunk{0};
   std::exception_ptr failure;
   std::mutex failureMutex;
-  auto work = [&] {
+  auto work = [&](int worker) {
     try {
       for (std::int64_t chunk = nextChunk++; chunk < chunks; chunk = nextChunk++)
-        body(chunk * grain, std::min(n, (chunk + 1) * grain));
+        body(worker, chunk * grain, std::min(n, (chunk + 1) * grain));
     } catch (...) {
       std::lock_guard<std::mutex> lock(failureMutex);
       if (!failure) failure = std::current_exception();
@@ -49,14 +59,20 @@ void parallelFor(int threads, std::int64_t n, std::int64_t grain, const Body& bo
   std::vector<std::thread> pool;
   try {
     pool.reserve(static_cast<std::size_t>(workers - 1));
-    for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+    for (int t = 1; t < workers; ++t) pool.emplace_back(work, t);
   } catch (const std::exception&) {
     // The system refused a thread: the ones started and this one finish the
     // work (a joinable std::thread must never be destroyed: that aborts).
   }
-  work();
+  work(0);
   for (std::thread& thread : pool) thread.join();
   if (failure) std::rethrow_exception(failure);
+}
+
+template <typename Body>
+void parallelFor(int threads, std::int64_t n, std::int64_t grain, const Body& body) {
+  parallelForWorkers(threads, n, grain,
+                     [&](int, std::int64_t begin, std::int64_t end) { body(begin, end); });
 }
 
 }  // namespace pbvr::detail

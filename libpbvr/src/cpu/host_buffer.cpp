@@ -1,0 +1,33 @@
+#include "cpu/host_buffer.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "pbvr/error.hpp"
+
+namespace pbvr::detail {
+
+std::uint64_t physicalMemoryBytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long pageSize = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && pageSize > 0 ? static_cast<std::uint64_t>(pages) * pageSize : 0;
+}
+
+void* allocateHostBytes(std::uint64_t bytes, const char* what) {
+  constexpr std::uint64_t alignment = 64;
+  // aligned_alloc wants a size that is a multiple of the alignment.
+  const std::uint64_t rounded = (bytes + alignment - 1) / alignment * alignment;
+  void* memory = rounded > 0 ? std::aligned_alloc(alignment, rounded) : nullptr;
+  if (memory == nullptr && rounded > 0)
+    throw OutOfMemoryError(std::string(what) + " needs " + std::to_string(bytes >> 20) +
+                           " MiB of host memory, which could not be allocated");
+  return memory;
+}
+
+void freeHostBytes(void* memory) {
+  std::free(memory);
+}
+
+}  // namespace pbvr::detail
