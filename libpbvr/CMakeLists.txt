@@ -6,6 +6,7 @@ configure_file(config.hpp.in ${PROJECT_BINARY_DIR}/generated/pbvr/config.hpp)
 add_library(pbvr STATIC
   src/camera.cpp
   src/frame_plan.cpp
+  src/huge_pages.cpp
   src/image_metrics.cpp
   src/mesh.cpp
   src/mesh_generators.cpp

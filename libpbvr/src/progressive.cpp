@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "huge_pages.hpp"
+
 namespace pbvr {
 
 ProgressiveRenderer::ProgressiveRenderer(BackendKind kind) : renderer_(kind) {}
@@ -33,8 +35,11 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
   const std::size_t pixels = frame_.image.pixels.size();
   if (restart) {
     frames_ = 0;
-    sum_.assign(4 * pixels, 0.0);
-    average_ = Image(frame_.image.width, frame_.image.height);
+    detail::resizeRewritten(sum_, 4 * pixels);
+    std::fill(sum_.begin(), sum_.end(), 0.0);
+    average_.width = frame_.image.width;
+    average_.height = frame_.image.height;
+    detail::resizeRewritten(average_.pixels, pixels);
     sceneId_ = scene.id();
     tfTable_ = tf.table();
     tfMin_ = tf.rangeMin();

@@ -7,6 +7,7 @@
 
 #include "backend.hpp"
 #include "frame_plan.hpp"
+#include "huge_pages.hpp"
 #include "pbvr/config.hpp"
 #include "pbvr/error.hpp"
 
@@ -83,7 +84,9 @@ void Renderer::render(const Scene& scene, const TransferFunction& tf, const Came
   frame.image.width = settings.width;
   frame.image.height = settings.height;
   try {
-    frame.image.pixels.resize(static_cast<std::size_t>(settings.width) * settings.height);
+    // Every backend writes every pixel.
+    detail::resizeRewritten(frame.image.pixels,
+                            static_cast<std::size_t>(settings.width) * settings.height);
   } catch (const std::bad_alloc&) {
     const std::uint64_t bytes =
         static_cast<std::uint64_t>(settings.width) * settings.height * sizeof(Rgba);

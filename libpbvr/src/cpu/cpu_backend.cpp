@@ -21,6 +21,7 @@
 #include "cpu/host_buffer.hpp"
 #include "cpu/parallel_for.hpp"
 #include "cpu/tile_bins.hpp"
+#include "huge_pages.hpp"
 #include "pbvr/error.hpp"
 
 namespace pbvr::detail {
@@ -88,19 +89,19 @@ class CpuBackend final : public Backend {
 
     const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
                                       plan.density};
-    counts_.resize(static_cast<std::size_t>(cells));
+    counts_.reserve(static_cast<std::uint64_t>(cells), "the per-cell counts");
     if (plan.density == kOpacityDensity)
       opacityBudget(scene, plan, particleFrame, threads, frame.stats);
     else
       paperBudget(scene, plan, threads, frame.stats);
     // Where each cell's candidates start in the frame's sequence of them.
-    firstCandidate_.resize(static_cast<std::size_t>(cells) + 1);
+    firstCandidate_.reserve(static_cast<std::uint64_t>(cells) + 1, "the per-cell counts");
     firstCandidate_[0] = 0;
     for (std::int64_t c = 0; c < cells; ++c)
       firstCandidate_[c + 1] = firstCandidate_[c] + counts_[c];
     timer.lap("budget");
 
-    const std::uint64_t candidates = firstCandidate_[static_cast<std::size_t>(cells)];
+    const std::uint64_t candidates = firstCandidate_[static_cast<std::uint64_t>(cells)];
     const std::uint64_t perPass = std::max<std::uint64_t>(std::min(candidates, passCandidates_), 1);
     const std::uint64_t passes = std::max<std::uint64_t>((candidates + perPass - 1) / perPass, 1);
     const int writers =
@@ -115,7 +116,7 @@ class CpuBackend final : public Backend {
     SuperimposeView superimpose = plan.superimpose;
     superimpose.tf = tf;
     std::vector<Rgba>& target = plan.gaussian ? unfiltered_ : frame.image.pixels;
-    target.resize(frame.image.pixels.size());
+    resizeRewritten(target, frame.image.pixels.size());
     std::atomic<std::uint64_t> emitted{0}, projected{0};
     for (std::uint64_t pass = 0; pass < passes; ++pass) {
       const std::uint64_t begin = pass * perPass;
@@ -240,7 +241,7 @@ class CpuBackend final : public Backend {
   void opacityBudget(const Scene& scene, const FramePlan& plan, const ParticleFrame& particleFrame,
                      int threads, FrameStats& stats) {
     const std::int64_t cells = scene.cellCount();
-    cellBound_.resize(static_cast<std::size_t>(cells));
+    cellBound_.reserve(static_cast<std::uint64_t>(cells), "the per-cell bounds");
     const SceneView view{
         scene.px().data(),     scene.py().data(),   scene.pz().data(), scene.tets().data(),
         scene.scalar().data(), vertexColor_.data(), nullptr,           cells};
@@ -271,9 +272,9 @@ class CpuBackend final : public Backend {
 
   const std::uint64_t passCandidates_;
   // Kept between frames so that a steady stream of frames does not reallocate.
-  std::vector<std::uint64_t> counts_;
-  std::vector<std::uint64_t> firstCandidate_;  // per cell + 1
-  std::vector<double> cellBound_;
+  HostBuffer<std::uint64_t> counts_;
+  HostBuffer<std::uint64_t> firstCandidate_;  // per cell + 1
+  HostBuffer<double> cellBound_;
   std::vector<Rgba> vertexColor_;
   HostBuffer<std::uint64_t> keys_;
   TileBins bins_;

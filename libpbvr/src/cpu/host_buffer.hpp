@@ -1,8 +1,10 @@
 // pbvr: uninitialised host arrays that the CPU backend keeps between frames.
 //
-// The backend rewrites its large arrays (subpixel keys, tile bins) every
-// frame, so they need no initialisation, and it keeps them so that a steady
-// stream of frames does not allocate.
+// The backend rewrites its large arrays (subpixel keys, tile bins, per-cell
+// counts) every frame, so they need no initialisation, and it keeps them so
+// that a steady stream of frames does not allocate. Arrays from 1 MiB on are
+// made of whole transparent huge pages (huge_pages.hpp), whose first writes
+// fault once per 2 MiB instead of once per 4 KiB.
 #pragma once
 
 #include <cstdint>
