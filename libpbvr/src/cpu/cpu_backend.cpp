@@ -125,7 +125,7 @@ class CpuBackend final : public Backend {
       parallelForWorkers(threads, static_cast<std::int64_t>(end - begin), kGenerateGrain,
                          [&](int worker, std::int64_t chunkBegin, std::int64_t chunkEnd) {
                            std::uint64_t chunkEmitted = 0, chunkProjected = 0;
-                           generate(view, plan, particleFrame,
+                           generate(view, particleFrame,
                                     begin + static_cast<std::uint64_t>(chunkBegin),
                                     begin + static_cast<std::uint64_t>(chunkEnd),
                                     bins_.writer(worker), chunkEmitted, chunkProjected);
@@ -155,16 +155,39 @@ class CpuBackend final : public Backend {
 
  private:
   /// Candidates [begin, end) of the frame: sampled, and the projected ones binned.
-  void generate(const SceneView& view, const FramePlan& plan, const ParticleFrame& particleFrame,
-                std::uint64_t begin, std::uint64_t end, TileBins::Writer& writer,
-                std::uint64_t& emitted, std::uint64_t& projected) const {
+  void generate(const SceneView& view, const ParticleFrame& particleFrame, std::uint64_t begin,
+                std::uint64_t end, TileBins::Writer& writer, std::uint64_t& emitted,
+                std::uint64_t& projected) const {
+    using Generate =
+        void (CpuBackend::*)(const SceneView&, const ParticleFrame&, std::uint64_t, std::uint64_t,
+                             TileBins::Writer&, std::uint64_t&, std::uint64_t&) const;
+    static constexpr Generate kGenerate[3][2] = {
+        {&CpuBackend::generateFor<kPost, kPaperDensity>,
+         &CpuBackend::generateFor<kPost, kOpacityDensity>},
+        {&CpuBackend::generateFor<kPre, kPaperDensity>,
+         &CpuBackend::generateFor<kPre, kOpacityDensity>},
+        {&CpuBackend::generateFor<kPixel, kPaperDensity>,
+         &CpuBackend::generateFor<kPixel, kOpacityDensity>}};
+    (this->*kGenerate[particleFrame.classification][particleFrame.density])(
+        view, particleFrame, begin, end, writer, emitted, projected);
+  }
+
+  // One instance per mode: with the modes constant, the branches on them in
+  // sampleParticle fold away (10% of paper mode's generate time).
+  template <int Classification, int Density>
+  void generateFor(const SceneView& view, const ParticleFrame& anyMode, std::uint64_t begin,
+                   std::uint64_t end, TileBins::Writer& writer, std::uint64_t& emitted,
+                   std::uint64_t& projected) const {
+    ParticleFrame particleFrame = anyMode;
+    particleFrame.classification = Classification;
+    particleFrame.density = Density;
     const std::uint64_t* first = firstCandidate_.data();
     const std::int64_t cells = view.cellCount;
     // The cell that holds candidate `begin`: the last one starting at or before it.
     std::int64_t c = std::upper_bound(first, first + cells + 1, begin) - first - 1;
     for (std::uint64_t g = begin; g < end; ++c) {
       if (first[c + 1] == first[c]) continue;
-      const CellData cell = loadCell(view, c, plan.classification, plan.density);
+      const CellData cell = loadCell(view, c, Classification, Density);
       const std::uint64_t last = std::min(first[c + 1], end) - first[c];
       for (std::uint64_t k = g - first[c]; k < last; ++k) {
         const ParticleResult p =
