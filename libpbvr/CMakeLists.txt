@@ -18,6 +18,7 @@ add_library(pbvr STATIC
   src/transfer_function.cpp
   src/cpu/cpu_backend.cpp
   src/cpu/host_buffer.cpp
+  src/cpu/opacity_bounds.cpp
   src/cpu/tile_bins.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp

@@ -21,6 +21,7 @@
 #include "core/superimpose.hpp"
 #include "frame_plan.hpp"
 #include "pbvr/camera.hpp"
+#include "pbvr/mesh_generators.hpp"
 #include "pbvr/renderer.hpp"
 #include "pbvr/transfer_function.hpp"
 #include "support/scenes.hpp"
@@ -191,12 +192,12 @@ struct BinningScene {
 };
 
 /// What Renderer::render does around the backend.
-Frame renderWithBackend(detail::Backend& backend, const BinningScene& s, const Camera& camera,
-                        const RenderSettings& settings) {
-  const detail::FramePlan plan = detail::makeFramePlan(s.scene, s.tf, camera, settings);
+Frame renderWithBackend(detail::Backend& backend, const Scene& scene, const TransferFunction& tf,
+                        const Camera& camera, const RenderSettings& settings) {
+  const detail::FramePlan plan = detail::makeFramePlan(scene, tf, camera, settings);
   Frame frame;
   frame.image = Image(settings.width, settings.height);
-  backend.render(s.scene, plan, frame);
+  backend.render(scene, plan, frame);
   return frame;
 }
 
@@ -224,12 +225,80 @@ TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
           std::to_string(threads) + " threads, passes of " +
           (passCandidates == 0 ? std::string("any size") : std::to_string(passCandidates)));
       settings.threads = threads;
-      const Frame frame = renderWithBackend(*backend, s, camera, settings);
+      const Frame frame = renderWithBackend(*backend, s.scene, s.tf, camera, settings);
       EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
       EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
       EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
       EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
     }
+  }
+}
+
+// The backend keeps buffers and the opacity-correct bounds between frames:
+// one backend through frames whose inputs change one at a time (and back)
+// must render each as a fresh serial pipeline does.
+TEST(CpuBinningSequence, KeptStateFollowsChangingInputs) {
+  static const BinningScene s;
+  GradedBoxOptions boxOptions;
+  boxOptions.cubesPerAxis = 6;
+  const TetMesh boxMesh = makeGradedBoxMesh(boxOptions);
+  const Scene box(boxMesh.view(), "radial");
+  TransferFunction viridis = TransferFunction::preset("viridis", 0.6f);
+  viridis.setRange(s.scene.scalarMin(), s.scene.scalarMax());
+  TransferFunction narrow = s.tf;
+  narrow.setRange(s.scene.scalarMin(), 0.5f * (s.scene.scalarMin() + s.scene.scalarMax()));
+  TransferFunction boxTf = TransferFunction::preset("rainbow", 0.8f);
+  boxTf.setRange(box.scalarMin(), box.scalarMax());
+
+  BinningCase base{"base", DensityModel::OpacityCorrect, Classification::Post, 2};
+  const RenderSettings baseSettings = s.settings(base);
+  const Camera baseCamera = s.camera(base);
+  struct Step {
+    const char* name;
+    const Scene* scene;
+    const TransferFunction* tf;
+    RenderSettings settings;
+    Camera camera;
+  };
+  std::vector<Step> steps;
+  auto add = [&](const char* name, auto change) {
+    Step step{name, &s.scene, &s.tf, baseSettings, baseCamera};
+    change(step);
+    steps.push_back(step);
+  };
+  add("base", [](Step&) {});
+  add("another seed", [](Step& step) { step.settings.seed = 12; });
+  add("another TF", [&](Step& step) { step.tf = &viridis; });
+  add("another TF range", [&](Step& step) { step.tf = &narrow; });
+  add("base again", [](Step&) {});
+  add("another camera", [&](Step& step) {
+    step.camera = Camera::frame(s.scene.bounds(), 160.0 / 120.0, 75.0, -10.0);
+  });
+  add("another unit distance", [](Step& step) { step.settings.unitDistance *= 3.0; });
+  add("pre-classification", [](Step& step) { step.settings.classification = Classification::Pre; });
+  add("paper mode", [](Step& step) { step.settings.density = DensityModel::Paper; });
+  add("base after paper mode", [](Step&) {});
+  add("another size", [](Step& step) {
+    step.settings.width = 200;
+    step.settings.subpixelLevel = 3;
+  });
+  add("another scene", [&](Step& step) {
+    step.scene = &box;
+    step.tf = &boxTf;
+    step.camera = Camera::frame(box.bounds(), 160.0 / 120.0, 30.0, 20.0);
+  });
+  add("base after another scene", [](Step&) {});
+
+  const std::unique_ptr<detail::Backend> backend = detail::makeCpuBackend();
+  for (const Step& step : steps) {
+    SCOPED_TRACE(step.name);
+    const ReferenceFrame expected = renderSerially(
+        *step.scene, detail::makeFramePlan(*step.scene, *step.tf, step.camera, step.settings));
+    ASSERT_GT(expected.projected, 1000u);
+    const Frame frame =
+        renderWithBackend(*backend, *step.scene, *step.tf, step.camera, step.settings);
+    EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
+    EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
   }
 }
 

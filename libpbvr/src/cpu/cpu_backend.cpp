@@ -9,7 +9,6 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -19,6 +18,7 @@
 #include "core/particle.hpp"
 #include "core/superimpose.hpp"
 #include "cpu/host_buffer.hpp"
+#include "cpu/opacity_bounds.hpp"
 #include "cpu/parallel_for.hpp"
 #include "cpu/tile_bins.hpp"
 #include "huge_pages.hpp"
@@ -110,9 +110,14 @@ class CpuBackend final : public Backend {
         planTiles(plan.projection.widthSub, plan.projection.heightSub, plan.level, writers);
     reserveBuffers(layout, writers, perPass, frame.image);
 
-    const SceneView view{scene.px().data(),   scene.py().data(),     scene.pz().data(),
-                         scene.tets().data(), scene.scalar().data(), vertexColor_.data(),
-                         cellBound_.data(),   scene.cellCount()};
+    const SceneView view{scene.px().data(),
+                         scene.py().data(),
+                         scene.pz().data(),
+                         scene.tets().data(),
+                         scene.scalar().data(),
+                         vertexColor_.data(),
+                         plan.density == kOpacityDensity ? bounds_.bounds() : nullptr,
+                         scene.cellCount()};
     SuperimposeView superimpose = plan.superimpose;
     superimpose.tf = tf;
     std::vector<Rgba>& target = plan.gaussian ? unfiltered_ : frame.image.pixels;
@@ -259,35 +264,19 @@ class CpuBackend final : public Backend {
     stats.expectedCandidates = static_cast<double>(plan.particleBudget);
   }
 
-  // Bounds, their exact fixed-point sum (so the budget scale does not depend
-  // on the thread count), then Poisson counts.
+  // Bounds and their exact sum (kept while the inputs stay), then Poisson counts.
   void opacityBudget(const Scene& scene, const FramePlan& plan, const ParticleFrame& particleFrame,
                      int threads, FrameStats& stats) {
-    const std::int64_t cells = scene.cellCount();
-    cellBound_.reserve(static_cast<std::uint64_t>(cells), "the per-cell bounds");
-    const SceneView view{
-        scene.px().data(),     scene.py().data(),   scene.pz().data(), scene.tets().data(),
-        scene.scalar().data(), vertexColor_.data(), nullptr,           cells};
-    const double* volume = scene.cellVolume().data();
-    std::mutex sumMutex;
-    Sum128 sum;
-    parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
-      Sum128 local;
-      for (std::int64_t c = begin; c < end; ++c) {
-        const double bound = volume[c] > 0.0 ? opacityCellBound(view, c, particleFrame) : 0.0;
-        cellBound_[c] = bound;
-        local.add(fixedMean(opacityCellMean(volume[c], bound, plan.candidatesPerBoundVolume)));
-      }
-      const std::lock_guard<std::mutex> lock(sumMutex);
-      sum.add(local);
-    });
-    const double total = fixedTotal(sum.hi, sum.lo);
+    bounds_.update(scene, plan, particleFrame, vertexColor_.data(), threads);
+    const double total = bounds_.expectedCandidates();
     const double scale = budgetScale(total, plan.particleBudget);
-    parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
+    const double* volume = scene.cellVolume().data();
+    const double* bound = bounds_.bounds();
+    parallelFor(threads, scene.cellCount(), 4096, [&](std::int64_t begin, std::int64_t end) {
       for (std::int64_t c = begin; c < end; ++c)
         counts_[c] = poissonCount(
-            opacityCellMean(volume[c], cellBound_[c], plan.candidatesPerBoundVolume) * scale,
-            plan.seed, static_cast<std::uint64_t>(c));
+            opacityCellMean(volume[c], bound[c], plan.candidatesPerBoundVolume) * scale, plan.seed,
+            static_cast<std::uint64_t>(c));
     });
     stats.expectedCandidates = total;
     stats.densityScale = scale;
@@ -297,7 +286,7 @@ class CpuBackend final : public Backend {
   // Kept between frames so that a steady stream of frames does not reallocate.
   HostBuffer<std::uint64_t> counts_;
   HostBuffer<std::uint64_t> firstCandidate_;  // per cell + 1
-  HostBuffer<double> cellBound_;
+  OpacityBounds bounds_;
   std::vector<Rgba> vertexColor_;
   HostBuffer<std::uint64_t> keys_;
   TileBins bins_;
