@@ -7,15 +7,17 @@
 namespace pbvr::detail {
 namespace {
 
-// 16384 keys = 128 KiB per tile: a tile being resolved stays in L2 (1 MiB per
-// core on the development machine) next to the bin streaming through, and a
-// 2048-subpixel-wide frame has 256 tiles, so the writers' open blocks stay in
-// L1/L2 during generation. Measured on Blunt Fin: see the README.
-constexpr std::uint64_t kTileSubpixels = 16384;
-// 256 entries (3 KiB) per block amortise taking a block; where writers times
-// tiles is large, blocks shrink to 32 entries and then tiles grow, so that the
-// open blocks never hold room for more than 4M entries (48 MiB).
-constexpr std::uint32_t kBlockEntries = 256;
+// 32768 keys = 256 KiB per tile: the tile being resolved stays in L2 (1 MiB
+// per core on the development machine) while its bin streams through, and a
+// 2048-subpixel-wide frame has 64 tiles, so the writers' open blocks stay in
+// cache during generation. Blocks of 512 entries (6 KiB) amortise taking a
+// block and give the prefetcher long runs when resolving. On Blunt Fin
+// (512x512, l = 4) tiles of 16K, 32K and 64K keys and blocks of 256 to 1024
+// entries were within 5% of each other, this pair the fastest. Where writers
+// times tiles is large, blocks shrink to 32 entries and then tiles grow, so
+// that the open blocks never hold room for more than 4M entries (48 MiB).
+constexpr std::uint64_t kTileSubpixels = 32768;
+constexpr std::uint32_t kBlockEntries = 512;
 constexpr std::uint32_t kMinBlockEntries = 32;
 constexpr std::uint64_t kMaxOpenEntries = 1ull << 22;
 constexpr std::uint64_t kEntryBytes = sizeof(std::uint64_t) + sizeof(std::uint32_t);
