@@ -21,6 +21,7 @@
 #include "core/superimpose.hpp"
 #include "frame_plan.hpp"
 #include "pbvr/camera.hpp"
+#include "pbvr/error.hpp"
 #include "pbvr/mesh_generators.hpp"
 #include "pbvr/renderer.hpp"
 #include "pbvr/transfer_function.hpp"
@@ -300,6 +301,33 @@ TEST(CpuBinningSequence, KeptStateFollowsChangingInputs) {
     EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
     EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
   }
+}
+
+// 32768 x 32768 pixels at l = 16 is 2^38 subpixels, 2 TiB of keys: the
+// estimate is checked before anything is allocated (the frame's own image is
+// left empty here, as the backend checks before it writes it), and the
+// backend renders the next frame as usual.
+TEST(CpuBinningMemory, AFrameBeyondMemoryIsAnErrorNotACrash) {
+  static const BinningScene s;
+  const BinningCase c{"huge", DensityModel::Paper, Classification::Post, 16};
+  RenderSettings huge = s.settings(c);
+  huge.width = huge.height = 32768;
+  const Camera camera = s.camera(c);
+  const std::unique_ptr<detail::Backend> backend = detail::makeCpuBackend();
+  Frame frame;
+  frame.image.width = frame.image.height = 32768;
+  try {
+    backend->render(s.scene, detail::makeFramePlan(s.scene, s.tf, camera, huge), frame);
+    ADD_FAILURE() << "no error for 2 TiB of subpixel keys";
+  } catch (const OutOfMemoryError& error) {
+    EXPECT_NE(std::string(error.what()).find("MiB"), std::string::npos) << error.what();
+  }
+  const RenderSettings normal = s.settings(c);
+  const ReferenceFrame expected =
+      renderSerially(s.scene, detail::makeFramePlan(s.scene, s.tf, camera, normal));
+  EXPECT_EQ(firstDifference(renderWithBackend(*backend, s.scene, s.tf, camera, normal).image,
+                            expected.image),
+            -1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, CpuBinning, ::testing::ValuesIn(binningCases()),
