@@ -121,6 +121,7 @@ struct BinningCase {
   View view = View::Framed;
   std::uint64_t budget = 300'000;
   int width = 160, height = 120;
+  bool budgetBinds = false;
 };
 
 void PrintTo(const BinningCase& c, std::ostream* out) {
@@ -140,16 +141,17 @@ std::vector<BinningCase> binningCases() {
       {"paper_post_l3_inside_the_mesh", D::Paper, C::Post, 3, false, false, View::Inside},
       {"paper_post_l2_odd_size", D::Paper, C::Post, 2, false, false, View::Framed, 300'000, 161,
        97},
-      {"opacity_post_l1", D::OpacityCorrect, C::Post, 1},
-      {"opacity_post_l4", D::OpacityCorrect, C::Post, 4},
+      {"opacity_post_l1", D::OpacityCorrect, C::Post, 1, false, false, View::Framed, 300'000, 320,
+       240},
+      {"opacity_post_l4", D::OpacityCorrect, C::Post, 4, false, false, View::Framed, 1ull << 30},
       {"opacity_pre_l2_gaussian", D::OpacityCorrect, C::Pre, 2, false, true},
       {"opacity_pixel_l3_depth_gaussian", D::OpacityCorrect, C::Pixel, 3, true, true},
       {"opacity_post_l3_inside_the_mesh", D::OpacityCorrect, C::Post, 3, false, false, View::Inside,
-       1ull << 30},
+       1'000'000, 160, 120, true},
       {"opacity_post_l2_orthographic", D::OpacityCorrect, C::Post, 2, false, false,
        View::Orthographic},
       {"opacity_post_l2_budget_binds", D::OpacityCorrect, C::Post, 2, false, false, View::Framed,
-       40'000},
+       60'000, 160, 120, true},
       {"opacity_post_l2_looking_away", D::OpacityCorrect, C::Post, 2, false, false, View::Away},
   };
 }
@@ -166,7 +168,7 @@ struct BinningScene {
     s.subpixelLevel = c.level;
     s.particleBudget = c.budget;
     s.density = c.density;
-    s.unitDistance = 0.05 * scene.bounds().radius();
+    s.unitDistance = 0.01 * scene.bounds().radius();
     s.classification = c.classification;
     s.depthEnhancement = c.depthEnhancement;
     s.gaussian = c.gaussian;
@@ -211,15 +213,20 @@ TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
   const Camera camera = s.camera(c);
   const ReferenceFrame expected =
       renderSerially(s.scene, detail::makeFramePlan(s.scene, s.tf, camera, settings));
-  if (c.view != View::Away) ASSERT_GT(expected.projected, 1000u);
+  if (c.view != View::Away) {
+    ASSERT_GT(expected.projected, 1000u);
+    ASSERT_GT(expected.generated, 40009u) << "candidates";  // several passes of either size below
+  }
   // Paper mode tests the opacity first, so its emitted particles outside the
   // view are counted; opacity-correct mode projects first.
   if (c.view == View::Inside && c.density == DensityModel::Paper)
     ASSERT_GT(expected.emitted - expected.projected, 1000u);
 
-  // The backend's own pass size (one pass here), and passes of 7919
-  // candidates: a prime, so that passes split cells and generation chunks.
-  for (const std::uint64_t passCandidates : {std::uint64_t{0}, std::uint64_t{7919}}) {
+  // The backend's own pass size (one pass here), and passes of primes that
+  // split cells and generation chunks: 7919 candidates (one chunk, so one
+  // thread, per pass) and 40009 (three chunks per pass, so several threads).
+  for (const std::uint64_t passCandidates :
+       {std::uint64_t{0}, std::uint64_t{7919}, std::uint64_t{40009}}) {
     const std::unique_ptr<detail::Backend> backend = detail::makeCpuBackend(passCandidates);
     for (const int threads : {1, 2, 5}) {
       SCOPED_TRACE(
@@ -230,6 +237,7 @@ TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
       EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
       EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
       EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
+      EXPECT_EQ(frame.stats.budgetCapped(), c.budgetBinds);
       EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
     }
   }

@@ -3,8 +3,8 @@
 // Generation runs over candidates, not cells (a cell's candidates may be
 // split between threads), and bins each projected particle by screen tile;
 // resolving clears, min-reduces and superimposes one tile per thread
-// (cpu/tile_bins.hpp). A frame with more candidates than one pass may bin
-// runs several passes over consecutive ranges of them.
+// (cpu/tile_bins.hpp). A frame with more candidates than a pass may bin runs
+// several passes, each over the next range of them.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
