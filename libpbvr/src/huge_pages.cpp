@@ -21,4 +21,17 @@ void adviseHugePages(void* memory, std::size_t bytes) {
 #endif
 }
 
+void prefaultPages(void* memory, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  const std::uintptr_t page = 4096;
+  const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(memory) / page * page;
+  const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(memory) + bytes;
+  // Older kernels refuse it; the pages then fault in as they are written.
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#else
+  (void)memory;
+  (void)bytes;
+#endif
+}
+
 }  // namespace pbvr::detail

@@ -1,7 +1,5 @@
 #include "pbvr/progressive.hpp"
 
-#include <algorithm>
-
 #include "huge_pages.hpp"
 
 namespace pbvr {
@@ -35,8 +33,8 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
   const std::size_t pixels = frame_.image.pixels.size();
   if (restart) {
     frames_ = 0;
+    // No zero fill: the first frame's loop writes every sum.
     detail::resizeRewritten(sum_, 4 * pixels);
-    std::fill(sum_.begin(), sum_.end(), 0.0);
     average_.width = frame_.image.width;
     average_.height = frame_.image.height;
     detail::resizeRewritten(average_.pixels, pixels);
@@ -48,14 +46,14 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
     settings_ = settings;
   }
   ++frames_;
+  const bool first = frames_ == 1;
   const double inverse = 1.0 / frames_;
   for (std::size_t i = 0; i < pixels; ++i) {
     const Rgba& p = frame_.image.pixels[i];
     double* s = &sum_[4 * i];
-    s[0] += p.r;
-    s[1] += p.g;
-    s[2] += p.b;
-    s[3] += p.a;
+    const double value[4] = {p.r, p.g, p.b, p.a};
+    // 0.0 + v, not v: what adding to a zeroed sum gives (+0 for -0).
+    for (int k = 0; k < 4; ++k) s[k] = (first ? 0.0 : s[k]) + value[k];
     average_.pixels[i] = {static_cast<float>(s[0] * inverse), static_cast<float>(s[1] * inverse),
                           static_cast<float>(s[2] * inverse), static_cast<float>(s[3] * inverse)};
   }
