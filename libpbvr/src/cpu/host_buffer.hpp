@@ -16,8 +16,9 @@ namespace pbvr::detail {
 /// Installed memory in bytes, 0 where the system does not say.
 std::uint64_t physicalMemoryBytes();
 
-/// Uninitialised memory for `bytes` bytes, 64-byte aligned; throws
-/// OutOfMemoryError naming `what` when it cannot be allocated.
+/// Uninitialised memory for `bytes` bytes, 64-byte aligned (whole advised
+/// 2 MiB pages from 1 MiB on); throws OutOfMemoryError naming `what` when it
+/// cannot be allocated.
 void* allocateHostBytes(std::uint64_t bytes, const char* what);
 void freeHostBytes(void* memory);
 

@@ -1,6 +1,7 @@
 #include "cpu/tile_bins.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include "pbvr/error.hpp"
 
