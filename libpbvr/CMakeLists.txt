@@ -6,6 +6,7 @@ configure_file(config.hpp.in ${PROJECT_BINARY_DIR}/generated/pbvr/config.hpp)
 add_library(pbvr STATIC
   src/camera.cpp
   src/frame_plan.cpp
+  src/huge_pages.cpp
   src/image_metrics.cpp
   src/mesh.cpp
   src/mesh_generators.cpp
@@ -16,6 +17,9 @@ add_library(pbvr STATIC
   src/stats.cpp
   src/transfer_function.cpp
   src/cpu/cpu_backend.cpp
+  src/cpu/host_buffer.cpp
+  src/cpu/opacity_bounds.cpp
+  src/cpu/tile_bins.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp
   src/io/pfm_format.cpp
