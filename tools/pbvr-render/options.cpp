@@ -111,6 +111,14 @@ std::uint64_t parseCount(std::string_view option, std::string_view text) {
   return static_cast<std::uint64_t>(value);
 }
 
+/// An integer in [low, high]; the message names the range.
+int parseIntegerInRange(std::string_view option, std::string_view text, int low, int high) {
+  const std::string expected = "an integer in " + std::to_string(low) + ".." + std::to_string(high);
+  const int value = parseInteger<int>(option, text, expected);
+  if (value < low || value > high) throwBadValue(option, text, expected);
+  return value;
+}
+
 // --- the option table: parsing and --help come from the same rows ---
 
 struct OptionSpec {
@@ -340,9 +348,7 @@ const std::vector<OptionSpec>& optionTable() {
         {accuracy, "--frames", "", "N",
          "average N frames with seeds seed, seed+1, ... (default: 1)",
          [](Options& o, std::string_view option, std::string_view value) {
-           o.frames = parseInteger<int>(option, value, "an integer in 1..1000000");
-           if (o.frames < 1 || o.frames > 1000000)
-             throwBadValue(option, value, "an integer in 1..1000000");
+           o.frames = parseIntegerInRange(option, value, 1, 1000000);
          }},
         {accuracy, "--reference", "", "",
          "write the exact expected image (emission-absorption integral of the chosen density "
@@ -352,9 +358,7 @@ const std::vector<OptionSpec>& optionTable() {
         {accuracy, "--reference-rays", "", "N",
          "with --reference: N x N stratified rays per pixel, 1..64 (default: 4)",
          [](Options& o, std::string_view option, std::string_view value) {
-           o.referenceRays = parseInteger<int>(option, value, "an integer in 1..64");
-           if (o.referenceRays < 1 || o.referenceRays > 64)
-             throwBadValue(option, value, "an integer in 1..64");
+           o.referenceRays = parseIntegerInRange(option, value, 1, 64);
          }},
 
         {camera, "--azimuth", "", "DEG",
