@@ -40,6 +40,15 @@ TransferFunction constantTf(float alpha) {
   return TransferFunction({{1.0f, 0.5f, 0.0f, alpha}, {1.0f, 0.5f, 0.0f, alpha}}, 0.0f, 1.0f);
 }
 
+/// Perspective, from (0, 0, 5) towards the origin.
+Camera cameraOnZ() {
+  Camera camera;
+  camera.eye = {0, 0, 5};
+  camera.nearPlane = 1;
+  camera.farPlane = 10;
+  return camera;
+}
+
 RenderSettings opacitySettings() {
   RenderSettings settings;
   settings.width = settings.height = 48;
@@ -109,10 +118,7 @@ TEST_P(OpacityMode, HomogeneousBoxHasTheClosedFormTransmittance) {
 TEST_P(OpacityMode, TransparentAndHiddenCellsGetNoCandidates) {
   const TetMesh mesh = constantBox();
   const Scene scene(mesh.view(), "c");
-  Camera camera;
-  camera.eye = {0, 0, 5};
-  camera.nearPlane = 1;
-  camera.farPlane = 10;
+  const Camera camera = cameraOnZ();
   Renderer renderer(GetParam());
 
   const Frame transparent = renderer.render(scene, constantTf(0.0f), camera, opacitySettings());
@@ -144,10 +150,7 @@ TEST_P(OpacityMode, TransparentAndHiddenCellsGetNoCandidates) {
 TEST_P(OpacityMode, TheBudgetCapsTheCandidatesAndTheStatsSaySo) {
   const TetMesh mesh = constantBox();
   const Scene scene(mesh.view(), "c");
-  Camera camera;
-  camera.eye = {0, 0, 5};
-  camera.nearPlane = 1;
-  camera.farPlane = 10;
+  const Camera camera = cameraOnZ();
   RenderSettings settings = opacitySettings();
   Renderer renderer(GetParam());
   const Frame free = renderer.render(scene, constantTf(0.5f), camera, settings);
