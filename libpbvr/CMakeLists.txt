@@ -5,6 +5,7 @@ configure_file(config.hpp.in ${PROJECT_BINARY_DIR}/generated/pbvr/config.hpp)
 
 add_library(pbvr STATIC
   src/camera.cpp
+  src/budget_inputs.cpp
   src/frame_plan.cpp
   src/huge_pages.cpp
   src/image_metrics.cpp
@@ -18,7 +19,7 @@ add_library(pbvr STATIC
   src/transfer_function.cpp
   src/cpu/cpu_backend.cpp
   src/cpu/host_buffer.cpp
-  src/cpu/opacity_bounds.cpp
+  src/cpu/cell_bounds.cpp
   src/cpu/tile_bins.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp

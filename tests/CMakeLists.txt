@@ -28,6 +28,7 @@ add_executable(pbvr_tests
   test_sampling.cpp
   test_superimpose.cpp
   test_transfer_function.cpp
+  test_work_skipping.cpp
   support/test_data.cpp
 )
 target_include_directories(pbvr_tests PRIVATE

@@ -1,4 +1,5 @@
-// The per-cell budget (seed, Eq. 1): stochastic rounding and 64-bit totals.
+// The per-cell budget (seed, Eq. 1, weighted by the cell bounds): Poisson
+// counts at V * bound * k, their exact fixed-point sum and 64-bit totals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,66 +11,65 @@
 namespace pbvr::detail {
 namespace {
 
-TEST(Budget, WholeNumbersAreExact) {
-  EXPECT_EQ(cellParticleCount(0.0, 1, 0), 0u);
-  EXPECT_EQ(cellParticleCount(17.0, 1, 5), 17u);
+TEST(Budget, ZeroBoundGivesNoCandidates) {
+  EXPECT_EQ(cellMean(3.0, 0.0, 1e6), 0.0);
+  EXPECT_EQ(cellCandidateCount(cellMean(3.0, 0.0, 1e6), 1.0, 1, 0), 0u);
 }
 
-TEST(Budget, CountsBeyond32BitsAreExact) {
-  EXPECT_EQ(cellParticleCount(6.0e9, 1, 0), 6'000'000'000ull);
-  const std::uint64_t c = cellParticleCount(5.0e12 + 0.5, 3, 9);
-  EXPECT_TRUE(c == 5'000'000'000'000ull || c == 5'000'000'000'001ull);
+TEST(Budget, CountsBeyond32BitsAreExactInMean) {
+  const double mean = 6.0e9;
+  const std::uint64_t c = cellCandidateCount(mean, 1.0, 1, 0);
+  EXPECT_NEAR(static_cast<double>(c), mean, 6.0 * std::sqrt(mean));
+  EXPECT_GT(c, 1ull << 32);
 }
 
-TEST(Budget, FractionIsRoundedUpWithItsProbability) {
-  constexpr int kCells = 200000;
-  double sum = 0.0;
-  for (int c = 0; c < kCells; ++c) {
-    const std::uint64_t n = cellParticleCount(2.25, 42, c);
-    ASSERT_TRUE(n == 2u || n == 3u);
-    sum += static_cast<double>(n);
-  }
-  const double sigma = std::sqrt(0.25 * 0.75 * kCells);
-  EXPECT_NEAR(sum, 2.25 * kCells, 5.0 * sigma);
-}
-
-TEST(Budget, ExpectedTotalIsTheBudget) {
-  // Cell volumes spread over 4 decades, as in real meshes.
+TEST(Budget, ExpectedTotalIsTheBudgetWeightedByTheBounds) {
+  // Cell volumes spread over 4 decades, as in real meshes, and bounds (the
+  // cells' largest opacities in paper mode) between 0 and 1.
   constexpr int kCells = 5000;
-  std::vector<double> volume(kCells);
+  std::vector<double> volume(kCells), bound(kCells);
   double totalVolume = 0.0;
   for (int c = 0; c < kCells; ++c) {
     const RandomWords r = randomWords(99, c, 0, RandomPurpose::Particle);
     volume[c] = std::pow(10.0, 4.0 * unitDouble(r.w[0], r.w[1]));
+    bound[c] = c % 5 == 0 ? 0.0 : unitDouble(r.w[2], r.w[3]);
     totalVolume += volume[c];
   }
   const double budget = 123457.0;
   const double perVolume = budget / totalVolume;
-  double floorSum = 0.0, variance = 0.0;
-  for (double v : volume) {
-    const double e = v * perVolume;
-    floorSum += std::floor(e);
-    const double f = e - std::floor(e);
-    variance += f * (1.0 - f);
+  Sum128 sum;
+  double expected = 0.0;
+  for (int c = 0; c < kCells; ++c) {
+    sum.add(fixedMean(cellMean(volume[c], bound[c], perVolume)));
+    expected += volume[c] * bound[c] * perVolume;
   }
-  constexpr int kSeeds = 400;
+  // The fixed-point sum truncates each mean to 2^-16.
+  EXPECT_NEAR(fixedTotal(sum.hi, sum.lo), expected, kCells / 65536.0);
+  EXPECT_LT(expected, budget);
+  constexpr int kSeeds = 200;
   double meanTotal = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     std::uint64_t total = 0;
-    for (int c = 0; c < kCells; ++c) total += cellParticleCount(volume[c] * perVolume, seed, c);
-    EXPECT_GE(static_cast<double>(total), floorSum);
-    EXPECT_LE(static_cast<double>(total), floorSum + kCells);
+    for (int c = 0; c < kCells; ++c)
+      total += cellCandidateCount(cellMean(volume[c], bound[c], perVolume), 1.0, seed, c);
     meanTotal += static_cast<double>(total) / kSeeds;
   }
-  EXPECT_NEAR(meanTotal, budget, 5.0 * std::sqrt(variance / kSeeds));
+  // Poisson: the variance of the total is its mean.
+  EXPECT_NEAR(meanTotal, expected, 5.0 * std::sqrt(expected / kSeeds));
+}
+
+TEST(Budget, TheScaleCapsTheTotalAtTheBudget) {
+  EXPECT_EQ(budgetScale(500.0, 1000), 1.0);
+  EXPECT_DOUBLE_EQ(budgetScale(4000.0, 1000), 0.25);
 }
 
 TEST(Budget, CountDependsOnlyOnSeedAndCell) {
-  EXPECT_EQ(cellParticleCount(3.7, 5, 1234), cellParticleCount(3.7, 5, 1234));
+  EXPECT_EQ(cellCandidateCount(3.7, 1.0, 5, 1234), cellCandidateCount(3.7, 1.0, 5, 1234));
   int differences = 0;
   for (int seed = 0; seed < 64; ++seed)
-    differences += cellParticleCount(3.5, seed, 7) != cellParticleCount(3.5, seed + 1000, 7);
-  EXPECT_GT(differences, 10);  // other seeds round differently
+    differences +=
+        cellCandidateCount(3.5, 1.0, seed, 7) != cellCandidateCount(3.5, 1.0, seed + 1000, 7);
+  EXPECT_GT(differences, 10);  // other seeds draw differently
 }
 
 }  // namespace

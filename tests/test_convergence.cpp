@@ -15,6 +15,7 @@
 
 #include "pbvr/camera.hpp"
 #include "pbvr/image_metrics.hpp"
+#include "pbvr/mesh_generators.hpp"
 #include "pbvr/reference.hpp"
 #include "pbvr/renderer.hpp"
 #include "support/scenes.hpp"
@@ -137,6 +138,31 @@ TEST(Convergence, PaperModeConvergesToItsOwnReference) {
   const FrameRun run = measure(s, s.settings, s.reference(s.settings), 32);
   std::printf("paper noise %.5f rmse32 %.5f systematic %.5f bias %.6f\n", run.singleFrameNoise,
               run.meanRmse, run.systematic, run.meanBias);
+  EXPECT_LT(run.systematic, 0.1 * run.singleFrameNoise);
+  EXPECT_LT(std::abs(run.meanBias), 0.05 * run.singleFrameNoise);
+}
+
+TEST(Convergence, PaperModeWithATfTransparentOver90PercentKeepsItsExpectedImage) {
+  // Thinning draws candidates only where the TF can be opaque: on a uniform
+  // box whose scalar is x, only in the tenth of the box the TF makes visible.
+  // The mean image must still be the reference's.
+  TetMesh mesh = makeGradedBoxMesh({.cubesPerAxis = 12, .volumeDecades = 0.0});
+  std::vector<double> x;
+  for (std::size_t p = 0; p < mesh.xyz.size(); p += 3) x.push_back(mesh.xyz[p]);
+  mesh.fields = {{"x", x}};
+  SpxScene s;
+  s.scene = Scene(mesh.view(), "x");
+  std::vector<Rgba> table(100, Rgba{0.2f, 0.6f, 1.0f, 0.0f});
+  for (int k = 90; k < 100; ++k) table[k] = {1.0f, 0.5f, 0.1f, 0.3f};
+  s.tf = TransferFunction(table, s.scene.scalarMin(), s.scene.scalarMax());
+  s.camera = Camera::frame(s.scene.bounds(), 1.0, 30.0, 20.0);
+  s.settings.density = DensityModel::Paper;
+  s.settings.subpixelLevel = 4;
+  s.settings.particleBudget = 200'000;
+  const FrameRun run = measure(s, s.settings, s.reference(s.settings), 32);
+  std::printf("tenth noise %.5f rmse32 %.5f systematic %.5f bias %.6f\n", run.singleFrameNoise,
+              run.meanRmse, run.systematic, run.meanBias);
+  EXPECT_GT(run.singleFrameNoise, 0.01);  // the visible tenth covers much of the image
   EXPECT_LT(run.systematic, 0.1 * run.singleFrameNoise);
   EXPECT_LT(std::abs(run.meanBias), 0.05 * run.singleFrameNoise);
 }

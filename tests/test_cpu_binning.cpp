@@ -32,7 +32,7 @@ namespace {
 
 struct ReferenceFrame {
   Image image;
-  std::uint64_t generated = 0, emitted = 0, projected = 0;
+  std::uint64_t generated = 0, culled = 0, emitted = 0, projected = 0;
 };
 
 ReferenceFrame renderSerially(const Scene& scene, const detail::FramePlan& plan) {
@@ -50,28 +50,28 @@ ReferenceFrame renderSerially(const Scene& scene, const detail::FramePlan& plan)
   const double* volume = scene.cellVolume().data();
 
   std::vector<std::uint64_t> counts(static_cast<std::size_t>(cells));
-  if (plan.density == kOpacityDensity) {
-    Sum128 sum;
-    for (std::int64_t c = 0; c < cells; ++c) {
-      bound[c] = volume[c] > 0.0 ? opacityCellBound(view, c, particleFrame) : 0.0;
-      sum.add(fixedMean(opacityCellMean(volume[c], bound[c], plan.candidatesPerBoundVolume)));
-    }
-    const double scale = budgetScale(fixedTotal(sum.hi, sum.lo), plan.particleBudget);
-    for (std::int64_t c = 0; c < cells; ++c)
-      counts[c] =
-          poissonCount(opacityCellMean(volume[c], bound[c], plan.candidatesPerBoundVolume) * scale,
-                       plan.seed, static_cast<std::uint64_t>(c));
-  } else {
-    for (std::int64_t c = 0; c < cells; ++c)
-      counts[c] = cellParticleCount(volume[c] * plan.particlesPerVolume, plan.seed,
-                                    static_cast<std::uint64_t>(c));
+  Sum128 sum;
+  for (std::int64_t c = 0; c < cells; ++c) {
+    bound[c] = volume[c] > 0.0 ? cellBound(view, c, particleFrame) : 0.0;
+    sum.add(fixedMean(cellMean(volume[c], bound[c], plan.candidatesPerBoundVolume)));
   }
+  const double scale = plan.density == kOpacityDensity
+                           ? budgetScale(fixedTotal(sum.hi, sum.lo), plan.particleBudget)
+                           : 1.0;
+  for (std::int64_t c = 0; c < cells; ++c)
+    counts[c] = cellCandidateCount(cellMean(volume[c], bound[c], plan.candidatesPerBoundVolume),
+                                   scale, plan.seed, static_cast<std::uint64_t>(c));
   view.cellBound = bound.data();
 
   ReferenceFrame out;
   std::vector<std::uint64_t> keys(plan.subpixelCount(), kEmptyKey);
   for (std::int64_t c = 0; c < cells; ++c) {
-    const CellData cell = loadCell(view, c, plan.classification, plan.density);
+    const CellData cell = loadCell(view, c, plan.classification);
+    out.generated += counts[c];
+    if (cellCulled(cell, particleFrame)) {
+      out.culled += counts[c];
+      continue;
+    }
     for (std::uint64_t k = 0; k < counts[c]; ++k) {
       const ParticleResult p =
           sampleParticle(cell, particleFrame, static_cast<std::uint64_t>(c), k);
@@ -80,7 +80,6 @@ ReferenceFrame renderSerially(const Scene& scene, const detail::FramePlan& plan)
       ++out.projected;
       keys[p.subpixel] = std::min(keys[p.subpixel], p.key);
     }
-    out.generated += counts[c];
   }
 
   SuperimposeView superimpose = plan.superimpose;
@@ -235,6 +234,7 @@ TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
       settings.threads = threads;
       const Frame frame = renderWithBackend(*backend, s.scene, s.tf, camera, settings);
       EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
+      EXPECT_EQ(frame.stats.particlesCulled, expected.culled);
       EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
       EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
       EXPECT_EQ(frame.stats.budgetCapped(), c.budgetBinds);

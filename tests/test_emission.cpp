@@ -1,4 +1,6 @@
-// Emission by rejection against the opacity: the kept fraction is the opacity.
+// Emission by thinning: a candidate of a cell with bound a (its largest
+// opacity) is kept with probability alpha / a, so with a = 1 the kept fraction
+// is the opacity.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,6 +25,7 @@ struct OneCell {
       cell.z[k] = z[k] + 5.0f;
       cell.scalar[k] = scalars[k];
     }
+    cell.bound = 1.0;
     frame.seed = 17;
     frame.tf = {table.data(), 2, 0.0f, 1.0f};
     frame.classification = kPost;
@@ -64,6 +67,18 @@ TEST(Emission, PreClassificationUsesInterpolatedVertexOpacity) {
   for (int k = 0; k < 4; ++k) c.cell.color[k] = lookupTf(c.frame.tf, scalars[k]);
   constexpr int kSamples = 200000;
   EXPECT_NEAR(c.emittedFraction(kSamples), 0.4, 5.0 * std::sqrt(0.24 / kSamples));
+}
+
+TEST(Emission, TheBoundThinsToAlphaOverIt) {
+  // The bound the budget uses (cellMaxOpacity) and the kept fraction alpha / a.
+  const float scalars[4] = {0.0f, 0.2f, 0.6f, 1.0f};
+  OneCell c(0.0f, 0.8f, scalars);
+  const float a = cellMaxOpacity(c.cell, c.frame.tf, kPost);
+  EXPECT_FLOAT_EQ(a, 0.8f);
+  c.cell.bound = a;
+  constexpr int kSamples = 400000;
+  const double kept = 0.8 * (0.0 + 0.2 + 0.6 + 1.0) / 4.0 / 0.8;  // the mean opacity over a
+  EXPECT_NEAR(c.emittedFraction(kSamples), kept, 5.0 * std::sqrt(kept * (1 - kept) / kSamples));
 }
 
 }  // namespace

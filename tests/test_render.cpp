@@ -83,9 +83,14 @@ TEST_P(Render, SpxImageStatistics) {
   EXPECT_EQ(frame.stats.cells, 12936);
   EXPECT_EQ(frame.stats.cellsSkipped, 1);  // spx.inp has one tet with a repeated vertex
   EXPECT_EQ(f.scene.check().negativeCells, 12924);
-  // The budget is met within 5 sigma (sigma <= sqrt(cells / 4)).
-  EXPECT_NEAR(static_cast<double>(frame.stats.particlesGenerated), 400'000.0,
-              5.0 * std::sqrt(12936 / 4.0));
+  // The budget weighted by the cells' largest opacities, met within 5 sigma
+  // (Poisson counts: the variance is the mean).
+  const double expected = frame.stats.expectedCandidates;
+  EXPECT_GT(expected, 0.05 * 400'000.0);  // the TF is transparent over much of the mesh
+  EXPECT_LT(expected, 400'000.0);
+  EXPECT_NEAR(static_cast<double>(frame.stats.particlesGenerated), expected,
+              5.0 * std::sqrt(expected));
+  EXPECT_EQ(frame.stats.particlesCulled, 0u);  // the mesh is framed
   EXPECT_GT(frame.stats.particlesEmitted, 0u);
   EXPECT_LT(frame.stats.particlesEmitted, frame.stats.particlesGenerated);
   EXPECT_EQ(frame.stats.particlesProjected, frame.stats.particlesEmitted);  // all in view
@@ -133,13 +138,18 @@ TEST_P(Render, EmissionRateEqualsOpacity) {
   f.tf = TransferFunction({{1, 1, 1, 0.3f}, {1, 1, 1, 0.3f}}, 0.0f, 1.0f);
   Renderer renderer(GetParam());
   const Frame frame = renderer.render(f.scene, f.tf, f.camera, f.settings);
-  const double n = static_cast<double>(frame.stats.particlesGenerated);
-  EXPECT_NEAR(static_cast<double>(frame.stats.particlesEmitted) / n, 0.3,
-              5.0 * std::sqrt(0.21 / n));
+  // Every cell's bound is 0.3: 0.3 p_max candidates, each kept (0.3 / 0.3),
+  // so the emitted particles are those of p_max candidates kept with 0.3.
+  const double budget = static_cast<double>(f.settings.particleBudget);
+  EXPECT_NEAR(frame.stats.expectedCandidates, 0.3 * budget, 12936 / 65536.0);  // fixed point
+  EXPECT_EQ(frame.stats.particlesEmitted, frame.stats.particlesGenerated);
+  EXPECT_NEAR(static_cast<double>(frame.stats.particlesEmitted), 0.3 * budget,
+              5.0 * std::sqrt(0.3 * budget));
 }
 
 TEST_P(Render, MeanTotalIsTheBudget) {
   SpxFrame f;
+  f.tf = TransferFunction({{1, 1, 1, 1.0f}, {1, 1, 1, 1.0f}}, 0.0f, 1.0f);  // opaque: bound 1
   f.settings.particleBudget = 50'000;
   f.settings.width = f.settings.height = 16;
   Renderer renderer(GetParam());
@@ -151,7 +161,7 @@ TEST_P(Render, MeanTotalIsTheBudget) {
                 renderer.render(f.scene, f.tf, f.camera, f.settings).stats.particlesGenerated) /
             kSeeds;
   }
-  EXPECT_NEAR(mean, 50'000.0, 5.0 * std::sqrt(12936 / 4.0 / kSeeds));
+  EXPECT_NEAR(mean, 50'000.0, 5.0 * std::sqrt(50'000.0 / kSeeds));
 }
 
 TEST_P(Render, NearestParticleWins) {

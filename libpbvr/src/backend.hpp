@@ -21,15 +21,17 @@ namespace pbvr::detail {
 struct FramePlan {
   int width = 0, height = 0, level = 1;
   std::uint64_t seed = 0;
-  double particlesPerVolume = 0.0;  // paper mode: p_max / V_grid
-  int density = kPaperDensity;      // DensityMode
-  /// Opacity-correct mode: a cell's expected candidates are V * g * this
-  /// (f^2 / d, see core/opacity_density.hpp); the total is capped at budget.
+  int density = kPaperDensity;  // DensityMode
+  /// A cell's expected candidates are V * bound * this (core/budget.hpp):
+  /// p_max / V_grid in paper mode, f^2 / d in opacity-correct mode (where the
+  /// total is capped at particleBudget).
   double candidatesPerBoundVolume = 0.0;
   std::uint64_t particleBudget = 0;
   int classification = kPost;
   int threads = 0;
   bool gaussian = false;
+  /// False when the image stays in the backend's (GPU) memory: Frame::devicePixels.
+  bool imageOnHost = true;
   /// The TF table in host memory: the caller's, or (opacity-correct mode) a
   /// copy with opacities clamped to kMaxCorrectOpacity.
   const std::vector<Rgba>* tfTable = nullptr;
@@ -62,5 +64,7 @@ std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates = 0);
 /// Throws BackendUnavailableError when not compiled in or no device exists.
 std::unique_ptr<Backend> makeCudaBackend();
 int cudaDeviceCount();
+/// Copies `count` pixels from GPU memory (throws BackendUnavailableError without CUDA).
+void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host);
 
 }  // namespace pbvr::detail

@@ -66,7 +66,6 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   plan.height = settings.height;
   plan.level = settings.subpixelLevel;
   plan.seed = settings.seed;
-  plan.particlesPerVolume = static_cast<double>(settings.particleBudget) / scene.totalVolume();
   plan.classification = classificationMode(settings.classification);
   plan.threads = settings.threads;
   plan.gaussian = settings.gaussian;
@@ -85,7 +84,10 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
                                    settings.height * settings.subpixelLevel);
 
   const double focal = plan.projection.focal;
-  plan.candidatesPerBoundVolume = focal * focal / settings.unitDistance;
+  plan.candidatesPerBoundVolume =
+      plan.density == kOpacityDensity
+          ? focal * focal / settings.unitDistance
+          : static_cast<double>(settings.particleBudget) / scene.totalVolume();
 
   SuperimposeView& s = plan.superimpose;
   s.width = settings.width;

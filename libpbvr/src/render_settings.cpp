@@ -28,6 +28,8 @@ void RenderSettings::validate() const {
                                std::to_string(unitDistance));
   if (density != DensityModel::Paper && density != DensityModel::OpacityCorrect)
     throw InvalidArgumentError("unknown density model");
+  if (imageMemory != ImageMemory::Host && imageMemory != ImageMemory::Device)
+    throw InvalidArgumentError("unknown image memory");
   if (threads < 0 || threads > kMaxThreads)
     throw InvalidArgumentError("thread count must be in 0.." + std::to_string(kMaxThreads) +
                                ", got " + std::to_string(threads));

@@ -40,6 +40,13 @@ bool cudaAvailable() {
   return cudaCompiledIn() && detail::cudaDeviceCount() > 0;
 }
 
+Image hostImage(const Frame& frame) {
+  if (frame.devicePixels == nullptr) return frame.image;
+  Image image(frame.image.width, frame.image.height);
+  detail::copyFromDevice(frame.devicePixels, image.pixels.size(), image.pixels.data());
+  return image;
+}
+
 Renderer::Renderer(BackendKind kind) {
   if (kind == BackendKind::Auto) {
     if (cudaAvailable()) {
@@ -74,7 +81,10 @@ Frame Renderer::render(const Scene& scene, const TransferFunction& tf, const Cam
 void Renderer::render(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                       const RenderSettings& settings, Frame& frame) {
   const auto start = std::chrono::steady_clock::now();
-  const detail::FramePlan plan = detail::makeFramePlan(scene, tf, camera, settings);
+  detail::FramePlan plan = detail::makeFramePlan(scene, tf, camera, settings);
+  // The CPU backend's memory is the host's.
+  plan.imageOnHost =
+      settings.imageMemory == ImageMemory::Host || backend_->kind() != BackendKind::Cuda;
 
   frame.stats = FrameStats{};
   frame.stats.backend = std::string(backendName(backend_->kind()));
@@ -83,6 +93,14 @@ void Renderer::render(const Scene& scene, const TransferFunction& tf, const Came
   frame.stats.density = settings.density == DensityModel::OpacityCorrect ? "opacity" : "paper";
   frame.image.width = settings.width;
   frame.image.height = settings.height;
+  frame.devicePixels = nullptr;
+  if (!plan.imageOnHost) {
+    frame.image.pixels.clear();
+    backend_->render(scene, plan, frame);
+    frame.stats.totalMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return;
+  }
   try {
     // Every backend writes every pixel.
     detail::resizeRewritten(frame.image.pixels,

@@ -104,7 +104,9 @@ std::string FrameStats::toJson() const {
   appendMember(out, "expected_candidates", expectedCandidates);
   appendMember(out, "density_scale", densityScale);
   out += budgetCapped() ? "\"budget_capped\":true," : "\"budget_capped\":false,";
+  out += budgetReused ? "\"budget_reused\":true," : "\"budget_reused\":false,";
   appendMember(out, "particles_generated", particlesGenerated);
+  appendMember(out, "particles_culled", particlesCulled);
   appendMember(out, "particles_emitted", particlesEmitted);
   appendMember(out, "particles_projected", particlesProjected);
   out += "\"ms\":{";

@@ -52,7 +52,10 @@ get_member(backend STRING backend)
 get_member(device STRING device)
 get_member(cells NUMBER cells)
 get_member(cells_skipped NUMBER cells_skipped)
+get_member(expected NUMBER expected_candidates)
 get_member(generated NUMBER particles_generated)
+get_member(culled NUMBER particles_culled)
+get_member(reused BOOLEAN budget_reused)
 get_member(emitted NUMBER particles_emitted)
 get_member(projected NUMBER particles_projected)
 get_member(ms OBJECT ms)
@@ -64,11 +67,16 @@ if(device STREQUAL "")
 endif()
 expect("cells ${CELLS}, got ${cells}" cells EQUAL CELLS)
 expect("cells_skipped ${CELLS_SKIPPED}, got ${cells_skipped}" cells_skipped EQUAL CELLS_SKIPPED)
-# Paper mode generates p_max particles in expectation; half or double means a bug.
-math(EXPR low "${BUDGET} / 2")
-math(EXPR high "${BUDGET} * 2")
-expect("particles_generated near ${BUDGET}, got ${generated}"
+# Paper mode draws p_max candidates weighted by the cells' largest opacities:
+# at most p_max in expectation, and far from the expectation means a bug.
+string(REGEX REPLACE "\\..*$" "" expected_whole "${expected}")
+expect("0 < expected_candidates <= ${BUDGET}, got ${expected}"
+       expected_whole GREATER 0 AND NOT expected_whole GREATER BUDGET)
+math(EXPR low "${expected_whole} / 2")
+math(EXPR high "${expected_whole} * 2 + 10")
+expect("particles_generated near ${expected}, got ${generated}"
        generated GREATER low AND generated LESS high)
+expect("no culled candidates in a framed view, got ${culled}" culled EQUAL 0)
 expect("0 < particles_emitted <= particles_generated, got ${emitted}"
        emitted GREATER 0 AND NOT emitted GREATER generated)
 expect("0 < particles_projected <= particles_emitted, got ${projected}"

@@ -43,6 +43,17 @@ enum class DensityModel {
 /// (sigma would be infinite at 1): at most -ln(1e-3) / d = 6.9 / d.
 inline constexpr float kMaxCorrectOpacity = 0.999f;
 
+/// Where a frame's image is delivered.
+enum class ImageMemory {
+  /// Default: frame.image.pixels, in host memory.
+  Host,
+  /// CUDA backend: the image stays in GPU memory, at Frame::devicePixels, and
+  /// frame.image.pixels is left empty; this saves the download for a consumer
+  /// on the GPU (a viewer, a compositor, a video encoder). The CPU backend
+  /// renders into host memory either way.
+  Device,
+};
+
 struct RenderSettings {
   int width = 512;
   int height = 512;
@@ -69,6 +80,7 @@ struct RenderSettings {
   /// CPU backend: worker threads, 0 = every core, at most kMaxThreads.
   /// Images do not depend on it.
   int threads = 0;
+  ImageMemory imageMemory = ImageMemory::Host;
 
   /// 2^40 (about 1.1e12): far beyond any frame, and counts stay exact in double.
   static constexpr std::uint64_t kMaxParticleBudget = 1ull << 40;

@@ -32,7 +32,15 @@ bool cudaAvailable();
 struct Frame {
   Image image;
   FrameStats stats;
+  /// ImageMemory::Device on the CUDA backend: the image (width * height RGBA,
+  /// row 0 at the top) in GPU memory owned by the renderer, valid until its
+  /// next render call or its destruction; null otherwise.
+  const Rgba* devicePixels = nullptr;
 };
+
+/// The frame's image in host memory: frame.image, or (ImageMemory::Device on
+/// the CUDA backend) a copy of Frame::devicePixels, which must still be valid.
+Image hostImage(const Frame& frame);
 
 namespace detail {
 class Backend;

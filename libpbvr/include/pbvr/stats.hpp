@@ -15,14 +15,20 @@ struct FrameStats {
   std::int64_t cellsSkipped = 0;  // degenerate cells (no particles)
   /// "paper" or "opacity" (RenderSettings::density).
   std::string density = "paper";
-  /// Expected candidates of the frame: p_max in paper mode; in opacity-correct
-  /// mode what the density asks for, before the budget caps it.
+  /// Expected candidates of the frame: in paper mode p_max weighted by each
+  /// cell's largest opacity (cells the TF makes transparent get none); in
+  /// opacity-correct mode what the density asks for, before the budget caps it.
   double expectedCandidates = 0.0;
   /// Opacity-correct mode: the factor the budget scaled the density by (1 when
   /// it did not bind; then the expected image is exact).
   double densityScale = 1.0;
   bool budgetCapped() const { return densityScale < 1.0; }
-  std::uint64_t particlesGenerated = 0;
+  /// True when the per-cell counts and their prefix sum of the previous frame
+  /// were reused (same scene, TF, seed and budget, and in paper mode any camera).
+  bool budgetReused = false;
+  std::uint64_t particlesGenerated = 0;  // candidates of all cells
+  /// Paper mode: candidates of cells wholly outside the view, never drawn.
+  std::uint64_t particlesCulled = 0;
   std::uint64_t particlesEmitted = 0;    // kept by the opacity test
   std::uint64_t particlesProjected = 0;  // emitted and inside the view
   /// Milliseconds per stage, in pipeline order (stage names are backend specific).

@@ -1,47 +1,34 @@
-// pbvr: the per-cell particle budget (seed, Eq. 1).
+// pbvr: the per-cell particle budget (seed, Eq. 1, weighted by each cell's
+// bound).
 //
-// p_cell = V_cell / V_grid * p_max in double; the fractional part becomes one
-// more particle with probability equal to it, so E[p_cell] is exact and the
-// expected total is exactly p_max. The rounding uses the cell's own random
-// number, so a cell's count depends only on (seed, cell id): a subdomain gets
-// the same counts as the whole mesh.
+// A cell's count is drawn with the cell's own random numbers, so it depends
+// only on (seed, cell id): a subdomain gets the same counts as the whole mesh.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 
 #include "core/hd.hpp"
+#include "core/opacity_density.hpp"
 #include "core/poisson.hpp"
 #include "core/rng.hpp"
 
 namespace pbvr::detail {
 
-/// `expected` = V_cell * (p_max / V_grid), >= 0.
-PBVR_HD inline std::uint64_t cellParticleCount(double expected, std::uint64_t seed,
-                                               std::uint64_t cell) {
-  const double whole = ::floor(expected);
-  const double fraction = expected - whole;
-  std::uint64_t count = static_cast<std::uint64_t>(whole);
-  if (fraction > 0.0) {
-    const RandomWords r = randomWords(seed, cell, 0, RandomPurpose::Budget);
-    if (unitDouble(r.w[0], r.w[1]) < fraction) ++count;
-  }
-  return count;
-}
-
-// --- opacity-correct mode -------------------------------------------------
+// --- counts from the cell bounds (core/particle.hpp cellBound) ------------
 //
-// A cell's expected candidate count is V * g * f^2 / d (core/opacity_density.hpp),
-// clamped at 2^47. When their sum exceeds the budget, every mean is scaled by
-// budget / sum. The sum is taken in 128-bit fixed point (16 fraction bits), an
-// exact and order-independent sum, so the CPU's threads and the GPU's atomics
-// arrive at the same scale and hence the same counts.
+// A cell's expected candidate count is V * bound * k, clamped at 2^47: k is
+// p_max / V_grid in paper mode, f^2 / d in opacity-correct mode
+// (core/opacity_density.hpp). The means are summed in 128-bit fixed point (16
+// fraction bits), an exact and order-independent sum, so the CPU's threads and
+// the GPU's atomics arrive at the same total. In opacity-correct mode, when
+// the total exceeds the budget, every mean is scaled by budget / total; in
+// paper mode it cannot (bound <= 1, so the total is at most p_max).
 
 inline constexpr double kMaxCellMean = 140737488355328.0;  // 2^47
 inline constexpr double kFixedOne = 65536.0;               // 2^16
 
-PBVR_HD inline double opacityCellMean(double volume, double bound,
-                                      double candidatesPerBoundVolume) {
+PBVR_HD inline double cellMean(double volume, double bound, double candidatesPerBoundVolume) {
   const double mean = volume * bound * candidatesPerBoundVolume;
   return mean < kMaxCellMean ? mean : kMaxCellMean;
 }
@@ -73,6 +60,17 @@ PBVR_HD inline double fixedTotal(std::uint64_t hi, std::uint64_t lo) {
 PBVR_HD inline double budgetScale(double totalMean, std::uint64_t budget) {
   const double cap = static_cast<double>(budget);
   return totalMean > cap ? cap / totalMean : 1.0;
+}
+
+/// A cell's candidates: a Poisson count at its (scaled) mean. The candidates
+/// then form a Poisson process, and so do the particles kept by thinning
+/// (core/particle.hpp): their expected image is exactly the emission-absorption
+/// integral of the density model, which stochastic rounding of the mean (the
+/// seed's choice) only approximates where cells are large against a subpixel's
+/// frustum.
+PBVR_HD inline std::uint64_t cellCandidateCount(double mean, double scale, std::uint64_t seed,
+                                                std::uint64_t cell) {
+  return poissonCount(mean * scale, seed, cell);
 }
 
 }  // namespace pbvr::detail

@@ -22,6 +22,12 @@ namespace pbvr::detail {
 /// Classification modes as plain integers for kernels (see pbvr::Classification).
 enum ClassificationMode : int { kPost = 0, kPre = 1, kPixel = 2 };
 
+/// A point's coordinates and scalar, for one 16-byte load (the CUDA backend
+/// packs them; the CPU reads the separate arrays).
+struct alignas(16) PackedPoint {
+  float x, y, z, scalar;
+};
+
 /// The scene in the backend's memory space.
 struct SceneView {
   const float* px;
@@ -30,8 +36,12 @@ struct SceneView {
   const std::int32_t* tets;  // 4 per cell
   const float* scalar;       // per point
   const Rgba* vertexColor;   // per point, TF applied (pre-classification only)
-  const double* cellBound;   // per cell, opacity-correct mode only (cellDensityBound)
+  /// Per cell (cellBound below): paper mode, the largest opacity of its
+  /// particles; opacity-correct mode, its density bound g.
+  const double* cellBound;
   std::int64_t cellCount;
+  /// px, py, pz and scalar packed per point, or null (then they are read).
+  const PackedPoint* packed = nullptr;
 };
 
 /// What every particle of a frame shares.
@@ -48,19 +58,27 @@ struct CellData {
   float x[4], y[4], z[4];
   float scalar[4];
   Rgba color[4];  // pre-classification only
-  double bound;   // opacity-correct mode only
+  double bound;   // SceneView::cellBound (0 when `withBound` is false)
 };
 
 PBVR_HD inline CellData loadCell(const SceneView& scene, std::int64_t cell, int classification,
-                                 int density) {
+                                 bool withBound = true) {
   CellData data;
-  data.bound = density == kOpacityDensity ? scene.cellBound[cell] : 0.0;
+  data.bound = withBound ? scene.cellBound[cell] : 0.0;
   for (int corner = 0; corner < 4; ++corner) {
     const std::int32_t point = scene.tets[4 * cell + corner];
-    data.x[corner] = scene.px[point];
-    data.y[corner] = scene.py[point];
-    data.z[corner] = scene.pz[point];
-    data.scalar[corner] = scene.scalar[point];
+    if (scene.packed != nullptr) {
+      const PackedPoint q = scene.packed[point];
+      data.x[corner] = q.x;
+      data.y[corner] = q.y;
+      data.z[corner] = q.z;
+      data.scalar[corner] = q.scalar;
+    } else {
+      data.x[corner] = scene.px[point];
+      data.y[corner] = scene.py[point];
+      data.z[corner] = scene.pz[point];
+      data.scalar[corner] = scene.scalar[point];
+    }
     if (classification == kPre) data.color[corner] = scene.vertexColor[point];
   }
   return data;
@@ -93,19 +111,34 @@ PBVR_HD inline float cellMaxOpacity(const CellData& cell, const TfView& tf, int 
   return maxTfOpacity(tf, lo, hi);
 }
 
-/// Opacity-correct mode: the cell's density bound g (0 when it is outside the
-/// view or its scalar range is transparent: it then gets no candidates).
-PBVR_HD inline double opacityCellBound(const SceneView& scene, std::int64_t cell,
-                                       const ParticleFrame& frame) {
-  const CellData data = loadCell(scene, cell, frame.classification, kPaperDensity);
+/// SceneView::cellBound of a cell with volume > 0. Paper mode: the largest
+/// opacity of its particles, a, so that the cell gets V * p_max / V_grid * a
+/// candidates, each kept with probability alpha / a: the same expected
+/// particles as V * p_max / V_grid candidates kept with probability alpha,
+/// without drawing the ones the TF would reject anyway (a cell whose scalar
+/// range is transparent gets none). It does not depend on the view.
+/// Opacity-correct mode: the density bound g (0 when the cell is outside the
+/// view or its scalar range is transparent).
+PBVR_HD inline double cellBound(const SceneView& scene, std::int64_t cell,
+                                const ParticleFrame& frame) {
+  const CellData data = loadCell(scene, cell, frame.classification, false);
+  const float maxOpacity = cellMaxOpacity(data, frame.tf, frame.classification);
+  if (frame.density == kPaperDensity) return maxOpacity > 0.0f ? maxOpacity : 0.0f;
   const CellInView corners = cellInView(frame.projection, data.x, data.y, data.z);
-  return cellDensityBound(frame.projection, corners,
-                          cellMaxOpacity(data, frame.tf, frame.classification));
+  return cellDensityBound(frame.projection, corners, maxOpacity);
+}
+
+/// Paper mode: true when no particle of the cell can land in the view, so
+/// that its candidates need not be drawn (the opacity-correct mode's bound is
+/// already 0 for such cells). The budget stays independent of the camera.
+PBVR_HD inline bool cellCulled(const CellData& cell, const ParticleFrame& frame) {
+  return frame.density == kPaperDensity &&
+         outsideView(frame.projection, cellInView(frame.projection, cell.x, cell.y, cell.z));
 }
 
 /// Particle `index` of `cell`: position by Glassner's fold, scalar by
-/// barycentric interpolation (seed, Eq. 8), emission by rejection against the
-/// opacity (paper mode) or thinning to the opacity-correct density (which
+/// barycentric interpolation (seed, Eq. 8), emission by thinning to the
+/// opacity (paper mode) or to the opacity-correct density (which
 /// needs the depth, so it projects first), then projection.
 PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const ParticleFrame& frame,
                                              std::uint64_t cellId, std::uint64_t index) {
@@ -141,7 +174,8 @@ PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const Particl
     if (!keepCandidate(frame.projection, cell.bound, alpha, p.depth, distance, u)) return result;
     result.emitted = true;
   } else {
-    if (!(u < alpha)) return result;
+    // u * a < alpha: kept with probability alpha / a (cellBound).
+    if (!(u * static_cast<float>(cell.bound) < alpha)) return result;
     result.emitted = true;
     p = projectPoint(frame.projection, px, py, pz);
     if (!p.inView) return result;

@@ -15,7 +15,7 @@
 namespace pbvr::detail {
 
 enum class RandomPurpose : std::uint32_t {
-  Budget = 1,    // stochastic rounding of a cell's particle count
+  Budget = 1,    // a cell's Poisson candidate count
   Particle = 2,  // position (3 numbers) and emission test (1 number)
 };
 

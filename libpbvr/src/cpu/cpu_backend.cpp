@@ -13,12 +13,13 @@
 #include <vector>
 
 #include "backend.hpp"
+#include "budget_inputs.hpp"
 #include "core/budget.hpp"
 #include "core/key.hpp"
 #include "core/particle.hpp"
 #include "core/superimpose.hpp"
+#include "cpu/cell_bounds.hpp"
 #include "cpu/host_buffer.hpp"
-#include "cpu/opacity_bounds.hpp"
 #include "cpu/parallel_for.hpp"
 #include "cpu/system_memory.hpp"
 #include "cpu/tile_bins.hpp"
@@ -90,16 +91,7 @@ class CpuBackend final : public Backend {
 
     const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
                                       plan.density};
-    counts_.reserve(static_cast<std::uint64_t>(cells), "the per-cell counts");
-    if (plan.density == kOpacityDensity)
-      opacityBudget(scene, plan, particleFrame, threads, frame.stats);
-    else
-      paperBudget(scene, plan, threads, frame.stats);
-    // Where each cell's candidates start in the frame's sequence of them.
-    firstCandidate_.reserve(static_cast<std::uint64_t>(cells) + 1, "the per-cell counts");
-    firstCandidate_[0] = 0;
-    for (std::int64_t c = 0; c < cells; ++c)
-      firstCandidate_[c + 1] = firstCandidate_[c] + counts_[c];
+    budget(scene, plan, particleFrame, threads, frame.stats);
     timer.lap("budget");
 
     const std::uint64_t candidates = firstCandidate_[static_cast<std::uint64_t>(cells)];
@@ -111,33 +103,28 @@ class CpuBackend final : public Backend {
         planTiles(plan.projection.widthSub, plan.projection.heightSub, plan.level, writers);
     reserveBuffers(layout, writers, perPass, frame.image);
 
-    const SceneView view{scene.px().data(),
-                         scene.py().data(),
-                         scene.pz().data(),
-                         scene.tets().data(),
-                         scene.scalar().data(),
-                         vertexColor_.data(),
-                         plan.density == kOpacityDensity ? bounds_.bounds() : nullptr,
-                         scene.cellCount()};
+    const SceneView view{scene.px().data(),   scene.py().data(),     scene.pz().data(),
+                         scene.tets().data(), scene.scalar().data(), vertexColor_.data(),
+                         bounds_.bounds(),    scene.cellCount()};
     SuperimposeView superimpose = plan.superimpose;
     superimpose.tf = tf;
     std::vector<Rgba>& target = plan.gaussian ? unfiltered_ : frame.image.pixels;
     resizeRewritten(target, frame.image.pixels.size());
-    std::atomic<std::uint64_t> emitted{0}, projected{0};
+    std::atomic<std::uint64_t> emitted{0}, projected{0}, culled{0};
     for (std::uint64_t pass = 0; pass < passes; ++pass) {
       const std::uint64_t begin = pass * perPass;
       const std::uint64_t end = std::min(candidates, begin + perPass);
       bins_.prepare(layout, writers, perPass);
-      parallelForWorkers(threads, static_cast<std::int64_t>(end - begin), kGenerateGrain,
-                         [&](int worker, std::int64_t chunkBegin, std::int64_t chunkEnd) {
-                           std::uint64_t chunkEmitted = 0, chunkProjected = 0;
-                           generate(view, particleFrame,
-                                    begin + static_cast<std::uint64_t>(chunkBegin),
-                                    begin + static_cast<std::uint64_t>(chunkEnd),
-                                    bins_.writer(worker), chunkEmitted, chunkProjected);
-                           emitted += chunkEmitted;
-                           projected += chunkProjected;
-                         });
+      parallelForWorkers(
+          threads, static_cast<std::int64_t>(end - begin), kGenerateGrain,
+          [&](int worker, std::int64_t chunkBegin, std::int64_t chunkEnd) {
+            Counters chunk;
+            generate(view, particleFrame, begin + static_cast<std::uint64_t>(chunkBegin),
+                     begin + static_cast<std::uint64_t>(chunkEnd), bins_.writer(worker), chunk);
+            emitted += chunk.emitted;
+            projected += chunk.projected;
+            culled += chunk.culled;
+          });
       bins_.seal();
       timer.lap("generate");
       resolve(plan, layout, superimpose, threads, pass == 0, pass + 1 == passes, target);
@@ -146,6 +133,7 @@ class CpuBackend final : public Backend {
     frame.stats.particlesGenerated = candidates;
     frame.stats.particlesEmitted = emitted;
     frame.stats.particlesProjected = projected;
+    frame.stats.particlesCulled = culled;
 
     if (plan.gaussian) {
       Image& image = frame.image;
@@ -160,13 +148,15 @@ class CpuBackend final : public Backend {
   }
 
  private:
+  struct Counters {
+    std::uint64_t emitted = 0, projected = 0, culled = 0;
+  };
+
   /// Candidates [begin, end) of the frame: sampled, and the projected ones binned.
   void generate(const SceneView& view, const ParticleFrame& particleFrame, std::uint64_t begin,
-                std::uint64_t end, TileBins::Writer& writer, std::uint64_t& emitted,
-                std::uint64_t& projected) const {
-    using Generate =
-        void (CpuBackend::*)(const SceneView&, const ParticleFrame&, std::uint64_t, std::uint64_t,
-                             TileBins::Writer&, std::uint64_t&, std::uint64_t&) const;
+                std::uint64_t end, TileBins::Writer& writer, Counters& counters) const {
+    using Generate = void (CpuBackend::*)(const SceneView&, const ParticleFrame&, std::uint64_t,
+                                          std::uint64_t, TileBins::Writer&, Counters&) const;
     static constexpr Generate kGenerate[3][2] = {
         {&CpuBackend::generateFor<kPost, kPaperDensity>,
          &CpuBackend::generateFor<kPost, kOpacityDensity>},
@@ -175,15 +165,14 @@ class CpuBackend final : public Backend {
         {&CpuBackend::generateFor<kPixel, kPaperDensity>,
          &CpuBackend::generateFor<kPixel, kOpacityDensity>}};
     (this->*kGenerate[particleFrame.classification][particleFrame.density])(
-        view, particleFrame, begin, end, writer, emitted, projected);
+        view, particleFrame, begin, end, writer, counters);
   }
 
   // One instance per mode: with the modes constant, the branches on them in
   // sampleParticle fold away (10% of paper mode's generate time).
   template <int Classification, int Density>
   void generateFor(const SceneView& view, const ParticleFrame& anyMode, std::uint64_t begin,
-                   std::uint64_t end, TileBins::Writer& writer, std::uint64_t& emitted,
-                   std::uint64_t& projected) const {
+                   std::uint64_t end, TileBins::Writer& writer, Counters& counters) const {
     ParticleFrame particleFrame = anyMode;
     particleFrame.classification = Classification;
     particleFrame.density = Density;
@@ -193,14 +182,19 @@ class CpuBackend final : public Backend {
     std::int64_t c = std::upper_bound(first, first + cells + 1, begin) - first - 1;
     for (std::uint64_t g = begin; g < end; ++c) {
       if (first[c + 1] == first[c]) continue;
-      const CellData cell = loadCell(view, c, Classification, Density);
+      const CellData cell = loadCell(view, c, Classification);
       const std::uint64_t last = std::min(first[c + 1], end) - first[c];
+      if (cellCulled(cell, particleFrame)) {
+        counters.culled += first[c] + last - g;
+        g = first[c] + last;
+        continue;
+      }
       for (std::uint64_t k = g - first[c]; k < last; ++k) {
         const ParticleResult p =
             sampleParticle(cell, particleFrame, static_cast<std::uint64_t>(c), k);
-        emitted += p.emitted;
+        counters.emitted += p.emitted;
         if (!p.inView) continue;
-        ++projected;
+        ++counters.projected;
         writer.push(p.subpixel, p.key);
       }
       g = first[c] + last;
@@ -255,39 +249,44 @@ class CpuBackend final : public Backend {
     keys_.reserve(layout.subpixels, "the subpixel buffer");
   }
 
-  void paperBudget(const Scene& scene, const FramePlan& plan, int threads, FrameStats& stats) {
-    const double* volume = scene.cellVolume().data();
-    parallelFor(threads, scene.cellCount(), 4096, [&](std::int64_t begin, std::int64_t end) {
-      for (std::int64_t c = begin; c < end; ++c)
-        counts_[c] = cellParticleCount(volume[c] * plan.particlesPerVolume, plan.seed,
-                                       static_cast<std::uint64_t>(c));
-    });
-    stats.expectedCandidates = static_cast<double>(plan.particleBudget);
-  }
-
-  // Bounds and their exact sum (kept while the inputs stay), then Poisson counts.
-  void opacityBudget(const Scene& scene, const FramePlan& plan, const ParticleFrame& particleFrame,
-                     int threads, FrameStats& stats) {
-    bounds_.update(scene, plan, particleFrame, vertexColor_.data(), threads);
+  /// Bounds, counts and their prefix sum, each kept while its inputs stay.
+  void budget(const Scene& scene, const FramePlan& plan, const ParticleFrame& particleFrame,
+              int threads, FrameStats& stats) {
+    const BoundInputs inputs = BoundInputs::of(scene, plan);
+    bounds_.update(scene, plan, particleFrame, vertexColor_.data(), threads, inputs, cache_);
     const double total = bounds_.expectedCandidates();
-    const double scale = budgetScale(total, plan.particleBudget);
-    const double* volume = scene.cellVolume().data();
-    const double* bound = bounds_.bounds();
-    parallelFor(threads, scene.cellCount(), 4096, [&](std::int64_t begin, std::int64_t end) {
-      for (std::int64_t c = begin; c < end; ++c)
-        counts_[c] = poissonCount(
-            opacityCellMean(volume[c], bound[c], plan.candidatesPerBoundVolume) * scale, plan.seed,
-            static_cast<std::uint64_t>(c));
-    });
+    const double scale =
+        plan.density == kOpacityDensity ? budgetScale(total, plan.particleBudget) : 1.0;
     stats.expectedCandidates = total;
     stats.densityScale = scale;
+    stats.budgetReused = cache_.countsValid(inputs, plan.seed, plan.particleBudget);
+    if (stats.budgetReused) return;
+
+    cache_.invalidateCounts();
+    const std::int64_t cells = scene.cellCount();
+    counts_.reserve(static_cast<std::uint64_t>(cells), "the per-cell counts");
+    const double* volume = scene.cellVolume().data();
+    const double* bound = bounds_.bounds();
+    parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t c = begin; c < end; ++c)
+        counts_[c] =
+            cellCandidateCount(cellMean(volume[c], bound[c], plan.candidatesPerBoundVolume), scale,
+                               plan.seed, static_cast<std::uint64_t>(c));
+    });
+    // Where each cell's candidates start in the frame's sequence of them.
+    firstCandidate_.reserve(static_cast<std::uint64_t>(cells) + 1, "the per-cell counts");
+    firstCandidate_[0] = 0;
+    for (std::int64_t c = 0; c < cells; ++c)
+      firstCandidate_[c + 1] = firstCandidate_[c] + counts_[c];
+    cache_.countsMade(plan.seed, plan.particleBudget);
   }
 
   const std::uint64_t passCandidates_;
   // Kept between frames so that a steady stream of frames does not reallocate.
   HostBuffer<std::uint64_t> counts_;
   HostBuffer<std::uint64_t> firstCandidate_;  // per cell + 1
-  OpacityBounds bounds_;
+  CellBounds bounds_;
+  BudgetCache cache_;
   std::vector<Rgba> vertexColor_;
   HostBuffer<std::uint64_t> keys_;
   TileBins bins_;

@@ -1,13 +1,16 @@
 // pbvr: the CUDA backend: the core functions launched as kernels.
 //
-// Thread mapping for particle generation: one thread per particle, in a
-// persistent grid-stride loop over blocks of consecutive particles, and each
-// thread finds its cell by binary search in the prefix sum of the per-cell
-// counts. One thread per cell looping over
-// its particles would leave a warp waiting for its largest cell, and real
-// meshes have cell volumes (hence counts) spread over orders of magnitude; with
-// one thread per particle every warp does the same amount of work, and the
-// threads of a warp mostly share a cell, so its corners come from L1/L2.
+// Thread mapping for particle generation: each thread takes a run of
+// kCandidatesPerThread consecutive candidates of the frame, in a persistent
+// grid-stride loop, finds the cell of its first by binary search in the
+// prefix sum of the per-cell counts, and walks on through the cells its run
+// covers, loading each cell's corners once. One thread per cell would leave
+// a warp waiting for its largest cell (real meshes have cell volumes, hence
+// counts, spread over orders of magnitude), and one thread per candidate
+// loads the corners once per candidate; runs of equal length give every
+// thread the same work and load a cell once per run. The lanes of a warp
+// step through their runs in lockstep, so only the (rare) cell changes and
+// the emitted candidates' projection diverge.
 #include <cuda_runtime.h>
 
 #include <cub/device/device_scan.cuh>
@@ -17,6 +20,7 @@
 #include <vector>
 
 #include "backend.hpp"
+#include "budget_inputs.hpp"
 #include "core/budget.hpp"
 #include "core/key.hpp"
 #include "core/particle.hpp"
@@ -31,26 +35,31 @@ namespace {
 
 constexpr int kBlock = 256;
 constexpr int kCopyThreads = 4;
+// Long enough that the corners are loaded once per run for most runs (cells
+// hold about 100 candidates in the benchmarks), short enough that a block's
+// step of kBlock runs stays balanced across the grid.
+constexpr int kCandidatesPerThread = 16;
+// TF tables up to this many entries are staged in shared memory (16 KiB).
+constexpr int kSharedTfEntries = 1024;
 
-__global__ void budgetKernel(const double* volume, double particlesPerVolume, std::uint64_t seed,
-                             std::int64_t cells, std::uint64_t* counts) {
-  for (std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; c < cells;
-       c += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
-    counts[c] =
-        cellParticleCount(volume[c] * particlesPerVolume, seed, static_cast<std::uint64_t>(c));
+__global__ void packKernel(const float* px, const float* py, const float* pz, const float* scalar,
+                           std::int64_t points, PackedPoint* packed) {
+  for (std::int64_t p = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
+       p < points; p += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
+    packed[p] = {px[p], py[p], pz[p], scalar[p]};
 }
 
-/// Opacity-correct mode, first pass: each cell's density bound, and the exact
-/// fixed-point sum of the cell means (sum[0] = high word, sum[1] = low word).
+/// First pass: each cell's bound, and the exact fixed-point sum of the cell
+/// means (sum[0] = high word, sum[1] = low word).
 __global__ void boundKernel(SceneView scene, ParticleFrame frame, const double* volume,
                             double candidatesPerBoundVolume, double* bound,
                             unsigned long long* sum) {
   Sum128 local;
   for (std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
        c < scene.cellCount; c += static_cast<std::int64_t>(gridDim.x) * blockDim.x) {
-    const double b = volume[c] > 0.0 ? opacityCellBound(scene, c, frame) : 0.0;
+    const double b = volume[c] > 0.0 ? cellBound(scene, c, frame) : 0.0;
     bound[c] = b;
-    local.add(fixedMean(opacityCellMean(volume[c], b, candidatesPerBoundVolume)));
+    local.add(fixedMean(cellMean(volume[c], b, candidatesPerBoundVolume)));
   }
   if (local.lo != 0) {
     const unsigned long long before = atomicAdd(&sum[1], local.lo);
@@ -59,16 +68,17 @@ __global__ void boundKernel(SceneView scene, ParticleFrame frame, const double* 
   if (local.hi != 0) atomicAdd(&sum[0], local.hi);
 }
 
-/// Opacity-correct mode, second pass: Poisson counts at the scaled means.
-__global__ void opacityCountKernel(const double* volume, const double* bound,
-                                   double candidatesPerBoundVolume, const unsigned long long* sum,
-                                   std::uint64_t budget, std::uint64_t seed, std::int64_t cells,
-                                   std::uint64_t* counts) {
-  const double scale = budgetScale(fixedTotal(sum[0], sum[1]), budget);
+/// Second pass: the counts (opacity-correct mode: at the means scaled to the budget).
+__global__ void countKernel(int density, const double* volume, const double* bound,
+                            double candidatesPerBoundVolume, const unsigned long long* sum,
+                            std::uint64_t budget, std::uint64_t seed, std::int64_t cells,
+                            std::uint64_t* counts) {
+  const double scale =
+      density == kOpacityDensity ? budgetScale(fixedTotal(sum[0], sum[1]), budget) : 1.0;
   for (std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; c < cells;
        c += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
-    counts[c] = poissonCount(opacityCellMean(volume[c], bound[c], candidatesPerBoundVolume) * scale,
-                             seed, static_cast<std::uint64_t>(c));
+    counts[c] = cellCandidateCount(cellMean(volume[c], bound[c], candidatesPerBoundVolume), scale,
+                                   seed, static_cast<std::uint64_t>(c));
 }
 
 __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t points, Rgba* color) {
@@ -77,13 +87,14 @@ __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t poin
     color[p] = classifyVertex(tf, scalar[p]);
 }
 
-/// offsets[c] = first particle of cell c; offsets[cells] = total. Returns the
-/// largest c in [lo, hi] with offsets[c] <= particle (the cell that holds it).
+/// offsets[c] = first candidate of cell c; offsets[cells] = total. Returns the
+/// largest c in [lo, hi] with offsets[c] <= candidate: the (non-empty) cell
+/// that holds it.
 __device__ std::int64_t findCell(const std::uint64_t* offsets, std::int64_t lo, std::int64_t hi,
-                                 std::uint64_t particle) {
+                                 std::uint64_t candidate) {
   while (lo < hi) {
     const std::int64_t mid = (lo + hi + 1) / 2;
-    if (offsets[mid] <= particle)
+    if (offsets[mid] <= candidate)
       lo = mid;
     else
       hi = mid - 1;
@@ -97,42 +108,80 @@ __device__ void addWarpSum(unsigned long long value, unsigned long long* target)
   if ((threadIdx.x & 31) == 0 && value != 0) atomicAdd(target, value);
 }
 
-/// counters[0] = emitted, counters[1] = projected.
-__global__ void generateKernel(SceneView scene, ParticleFrame frame, const std::uint64_t* offsets,
-                               std::uint64_t* keys, unsigned long long* counters) {
+/// counters[0] = emitted, counters[1] = projected, counters[2] = culled.
+/// One instance per mode, as on the CPU: the mode branches fold away.
+template <int Classification, int Density>
+__global__ void __launch_bounds__(kBlock)
+    generateKernel(SceneView scene, ParticleFrame frame, const std::uint64_t* offsets,
+                   std::uint64_t* keys, unsigned long long* counters) {
+  frame.classification = Classification;
+  frame.density = Density;
+  // The TF is read by every candidate: from shared memory, not through L1.
+  __shared__ Rgba sharedTf[kSharedTfEntries];
+  if (frame.tf.size <= kSharedTfEntries) {
+    for (int i = threadIdx.x; i < frame.tf.size; i += blockDim.x) sharedTf[i] = frame.tf.table[i];
+    frame.tf.table = sharedTf;
+  }
   const std::uint64_t total = offsets[scene.cellCount];
-  const std::uint64_t stride = static_cast<std::uint64_t>(gridDim.x) * blockDim.x;
-  unsigned long long emitted = 0, projected = 0;
-  // A block's consecutive particles span few cells: two threads find the
-  // cells of the first and the last, and every thread then searches only
-  // between them (a few steps instead of log2(cells) dependent loads).
+  const std::uint64_t span = static_cast<std::uint64_t>(blockDim.x) * kCandidatesPerThread;
+  unsigned long long emitted = 0, projected = 0, culled = 0;
+  // A block's step covers few cells: two threads find the cells of its first
+  // and last candidate, and every thread then searches only between them.
   __shared__ std::int64_t blockCells[2];
-  for (std::uint64_t base = blockIdx.x * static_cast<std::uint64_t>(blockDim.x); base < total;
-       base += stride) {
+  for (std::uint64_t base = blockIdx.x * span; base < total; base += gridDim.x * span) {
     if (threadIdx.x < 2) {
-      const std::uint64_t last = base + blockDim.x - 1 < total ? base + blockDim.x - 1 : total - 1;
+      const std::uint64_t last = (base + span < total ? base + span : total) - 1;
       blockCells[threadIdx.x] =
           findCell(offsets, 0, scene.cellCount - 1, threadIdx.x == 0 ? base : last);
     }
-    __syncthreads();
-    const std::uint64_t particle = base + threadIdx.x;
-    if (particle < total) {
-      const std::int64_t cell = findCell(offsets, blockCells[0], blockCells[1], particle);
-      const CellData data = loadCell(scene, cell, frame.classification, frame.density);
-      const ParticleResult p =
-          sampleParticle(data, frame, static_cast<std::uint64_t>(cell), particle - offsets[cell]);
-      emitted += p.emitted;
-      if (p.inView) {
-        ++projected;
-        atomicMin(reinterpret_cast<unsigned long long*>(keys + p.subpixel),
-                  static_cast<unsigned long long>(p.key));
+    __syncthreads();  // also orders the shared TF before its first use
+    std::uint64_t g = base + threadIdx.x * static_cast<std::uint64_t>(kCandidatesPerThread);
+    const std::uint64_t end = g + kCandidatesPerThread < total ? g + kCandidatesPerThread : total;
+    if (g < end) {
+      std::int64_t cell = findCell(offsets, blockCells[0], blockCells[1], g);
+      std::uint64_t cellStart = offsets[cell], cellEnd = offsets[cell + 1];
+      CellData data = loadCell(scene, cell, Classification);
+      bool skip = cellCulled(data, frame);
+      while (g < end) {
+        if (g >= cellEnd) {  // on to the next cell with candidates
+          do {
+            ++cell;
+            cellStart = cellEnd;
+            cellEnd = offsets[cell + 1];
+          } while (cellEnd <= g);
+          data = loadCell(scene, cell, Classification);
+          skip = cellCulled(data, frame);
+        }
+        if (skip) {
+          const std::uint64_t stop = cellEnd < end ? cellEnd : end;
+          culled += stop - g;
+          g = stop;
+          continue;
+        }
+        const ParticleResult p =
+            sampleParticle(data, frame, static_cast<std::uint64_t>(cell), g - cellStart);
+        emitted += p.emitted;
+        if (p.inView) {
+          ++projected;
+          atomicMin(reinterpret_cast<unsigned long long*>(keys + p.subpixel),
+                    static_cast<unsigned long long>(p.key));
+        }
+        ++g;
       }
     }
-    __syncthreads();  // blockCells is rewritten in the next iteration
+    __syncthreads();  // blockCells is rewritten in the next step
   }
   addWarpSum(emitted, &counters[0]);
   addWarpSum(projected, &counters[1]);
+  addWarpSum(culled, &counters[2]);
 }
+
+using GenerateKernel = void (*)(SceneView, ParticleFrame, const std::uint64_t*, std::uint64_t*,
+                                unsigned long long*);
+constexpr GenerateKernel kGenerateKernels[3][2] = {
+    {generateKernel<kPost, kPaperDensity>, generateKernel<kPost, kOpacityDensity>},
+    {generateKernel<kPre, kPaperDensity>, generateKernel<kPre, kOpacityDensity>},
+    {generateKernel<kPixel, kPaperDensity>, generateKernel<kPixel, kOpacityDensity>}};
 
 __global__ void superimposeKernel(const std::uint64_t* keys, SuperimposeView view, Rgba* image) {
   const int x = blockIdx.x * blockDim.x + threadIdx.x;
@@ -160,7 +209,7 @@ class CudaBackend final : public Backend {
     // A build for other architectures has no code for this GPU: say so now,
     // not at the first launch, so that Auto can fall back to the CPU.
     cudaFuncAttributes attributes{};
-    if (const cudaError_t status = cudaFuncGetAttributes(&attributes, generateKernel);
+    if (const cudaError_t status = cudaFuncGetAttributes(&attributes, kGenerateKernels[0][0]);
         status != cudaSuccess) {
       cudaGetLastError();
       throw BackendUnavailableError(std::string("the CUDA backend has no code for this GPU (") +
@@ -170,6 +219,14 @@ class CudaBackend final : public Backend {
                                     "); rebuild with CMAKE_CUDA_ARCHITECTURES including it (" +
                                     cudaGetErrorString(status) + ")");
     }
+    // A persistent grid for generation: as many blocks as are resident at once.
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 2; ++d) {
+        int perSm = 0;
+        PBVR_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+            &perSm, kGenerateKernels[c][d], kBlock, 0));
+        generateBlocks_[c][d] = std::max(perSm, 1) * properties_.multiProcessorCount;
+      }
     // The solver that shares the GPU keeps priority: render on the lowest.
     int leastPriority = 0, greatestPriority = 0;
     PBVR_CUDA_CHECK(cudaDeviceGetStreamPriorityRange(&leastPriority, &greatestPriority));
@@ -190,6 +247,7 @@ class CudaBackend final : public Backend {
     const std::int64_t points = scene.pointCount();
     const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
     const bool upload = scene.id() != uploadedScene_;
+    const bool toHost = plan.imageOnHost;
     reserveAll(scene, plan, upload);
 
     std::vector<const char*> stageNames;
@@ -201,12 +259,17 @@ class CudaBackend final : public Backend {
     mark(nullptr);
 
     if (upload) {
+      cache_.invalidate();
+      uploadedScene_ = 0;
       copyToDevice(px_, scene.px());
       copyToDevice(py_, scene.py());
       copyToDevice(pz_, scene.pz());
       copyToDevice(scalar_, scene.scalar());
       copyToDevice(tets_, scene.tets());
       copyToDevice(volume_, scene.cellVolume());
+      packKernel<<<blocksFor(points), kBlock, 0, stream_>>>(px_.data(), py_.data(), pz_.data(),
+                                                            scalar_.data(), points, packed_.data());
+      PBVR_CUDA_CHECK(cudaGetLastError());
       uploadedScene_ = scene.id();
       mark("upload");
     }
@@ -221,40 +284,50 @@ class CudaBackend final : public Backend {
       mark("classify");
     }
 
-    const SceneView view{px_.data(),     py_.data(),          pz_.data(),        tets_.data(),
-                         scalar_.data(), vertexColor_.data(), cellBound_.data(), cells};
+    const SceneView view{px_.data(),        py_.data(),     pz_.data(),
+                         tets_.data(),      scalar_.data(), vertexColor_.data(),
+                         cellBound_.data(), cells,          packed_.data()};
     const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
                                       plan.density};
-    // counters_: emitted, projected, and the opacity mode's 128-bit mean sum.
-    PBVR_CUDA_CHECK(cudaMemsetAsync(counters_.data(), 0, 4 * sizeof(unsigned long long), stream_));
-    if (plan.density == kOpacityDensity) {
+    // Bounds, counts and prefix sum: each kept while its inputs stay
+    // (budget_inputs.hpp); a camera move in paper mode reuses all three.
+    const BoundInputs inputs = BoundInputs::of(scene, plan);
+    const bool boundsHeld = cache_.boundsValid(inputs);
+    const bool countsHeld = cache_.countsValid(inputs, plan.seed, plan.particleBudget);
+    if (!boundsHeld) {
+      cache_.invalidate();
+      PBVR_CUDA_CHECK(
+          cudaMemsetAsync(boundSum_.data(), 0, 2 * sizeof(unsigned long long), stream_));
       boundKernel<<<gridCells, kBlock, 0, stream_>>>(view, particleFrame, volume_.data(),
                                                      plan.candidatesPerBoundVolume,
-                                                     cellBound_.data(), counters_.data() + 2);
+                                                     cellBound_.data(), boundSum_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
-      opacityCountKernel<<<gridCells, kBlock, 0, stream_>>>(
-          volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume, counters_.data() + 2,
-          plan.particleBudget, plan.seed, cells, counts_.data());
-    } else {
-      budgetKernel<<<gridCells, kBlock, 0, stream_>>>(volume_.data(), plan.particlesPerVolume,
-                                                      plan.seed, cells, counts_.data());
     }
-    PBVR_CUDA_CHECK(cudaGetLastError());
-    mark("budget");
+    if (!countsHeld) {
+      cache_.invalidateCounts();
+      countKernel<<<gridCells, kBlock, 0, stream_>>>(
+          plan.density, volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume,
+          boundSum_.data(), plan.particleBudget, plan.seed, cells, counts_.data());
+      PBVR_CUDA_CHECK(cudaGetLastError());
+      mark("budget");
+      PBVR_CUDA_CHECK(cudaMemsetAsync(offsets_.data(), 0, sizeof(std::uint64_t), stream_));
+      std::size_t scanBytes = scanBytes_;
+      PBVR_CUDA_CHECK(cub::DeviceScan::InclusiveSum(scanTemp_.data(), scanBytes, counts_.data(),
+                                                    offsets_.data() + 1, cells, stream_));
+      mark("scan");
+    }
 
-    PBVR_CUDA_CHECK(cudaMemsetAsync(offsets_.data(), 0, sizeof(std::uint64_t), stream_));
-    std::size_t scanBytes = scanBytes_;
-    PBVR_CUDA_CHECK(cub::DeviceScan::InclusiveSum(scanTemp_.data(), scanBytes, counts_.data(),
-                                                  offsets_.data() + 1, cells, stream_));
-    mark("scan");
-
+    // counters_: emitted, projected, culled.
+    PBVR_CUDA_CHECK(cudaMemsetAsync(counters_.data(), 0, 3 * sizeof(unsigned long long), stream_));
     PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
                                     plan.subpixelCount() * sizeof(std::uint64_t),
                                     stream_));  // all bits set = kEmptyKey
     mark("clear");
 
-    generateKernel<<<persistentBlocks(), kBlock, 0, stream_>>>(view, particleFrame, offsets_.data(),
-                                                               keys_.data(), counters_.data());
+    kGenerateKernels
+        [plan.classification]
+        [plan.density]<<<generateBlocks_[plan.classification][plan.density], kBlock, 0, stream_>>>(
+            view, particleFrame, offsets_.data(), keys_.data(), counters_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("generate");
 
@@ -273,42 +346,54 @@ class CudaBackend final : public Backend {
       mark("gaussian");
     }
 
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_, image_.data(), pixels * sizeof(Rgba),
-                                    cudaMemcpyDeviceToHost, stream_));
-    std::uint64_t totals[5];  // generated, emitted, projected, mean sum (high, low)
+    if (toHost)
+      PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_, image_.data(), pixels * sizeof(Rgba),
+                                      cudaMemcpyDeviceToHost, stream_));
+    // generated, emitted, projected, culled, then the bound sum (high, low).
+    std::uint64_t totals[6];
     PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[0], offsets_.data() + cells, sizeof(std::uint64_t),
                                     cudaMemcpyDeviceToHost, stream_));
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[1], counters_.data(), 4 * sizeof(unsigned long long),
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[1], counters_.data(), 3 * sizeof(unsigned long long),
+                                    cudaMemcpyDeviceToHost, stream_));
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[4], boundSum_.data(), 2 * sizeof(unsigned long long),
                                     cudaMemcpyDeviceToHost, stream_));
     mark("download");
     PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_));
-    // One host thread copies about 10 GB/s, which for a 1200x800 float image
-    // costs more than the whole GPU frame; several threads share the copy.
-    const auto copyStart = std::chrono::steady_clock::now();
-    Rgba* destination = frame.image.pixels.data();
-    parallelFor(std::min(kCopyThreads, resolveThreadCount(0)), static_cast<std::int64_t>(pixels),
-                1 << 16, [&](std::int64_t begin, std::int64_t end) {
-                  std::copy(hostImage_ + begin, hostImage_ + end, destination + begin);
-                });
-    const double copyMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - copyStart)
-            .count();
+    if (!boundsHeld) cache_.boundsMade(inputs);
+    if (!countsHeld) cache_.countsMade(plan.seed, plan.particleBudget);
+
+    if (toHost) {
+      // One host thread copies about 10 GB/s, which for a 1200x800 float image
+      // costs more than the whole GPU frame; several threads share the copy.
+      const auto copyStart = std::chrono::steady_clock::now();
+      Rgba* destination = frame.image.pixels.data();
+      parallelFor(std::min(kCopyThreads, resolveThreadCount(0)), static_cast<std::int64_t>(pixels),
+                  1 << 16, [&](std::int64_t begin, std::int64_t end) {
+                    std::copy(hostImage_ + begin, hostImage_ + end, destination + begin);
+                  });
+      hostCopyMs_ =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - copyStart)
+              .count();
+    } else {
+      frame.devicePixels = image_.data();
+    }
 
     for (std::size_t i = 0; i < stageNames.size(); ++i) {
       float ms = 0.0f;
       PBVR_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[i], events_[i + 1]));
       frame.stats.stageMs.emplace_back(stageNames[i], ms);
     }
-    frame.stats.stageMs.emplace_back("host_copy", copyMs);  // pinned buffer -> frame.image
+    if (toHost) frame.stats.stageMs.emplace_back("host_copy", hostCopyMs_);  // pinned -> image
+    frame.stats.budgetReused = countsHeld;
     frame.stats.particlesGenerated = totals[0];
     frame.stats.particlesEmitted = totals[1];
     frame.stats.particlesProjected = totals[2];
-    if (plan.density == kOpacityDensity) {
-      frame.stats.expectedCandidates = fixedTotal(totals[3], totals[4]);
-      frame.stats.densityScale = budgetScale(frame.stats.expectedCandidates, plan.particleBudget);
-    } else {
-      frame.stats.expectedCandidates = static_cast<double>(plan.particleBudget);
-    }
+    frame.stats.particlesCulled = totals[3];
+    frame.stats.expectedCandidates = fixedTotal(totals[4], totals[5]);
+    frame.stats.densityScale =
+        plan.density == kOpacityDensity
+            ? budgetScale(frame.stats.expectedCandidates, plan.particleBudget)
+            : 1.0;
   }
 
  private:
@@ -341,11 +426,10 @@ class CudaBackend final : public Backend {
                          scanTemp_.growthBytes(scanBytes) + image_.growthBytes(pixels) +
                          (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
                          (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
-                         tf_.growthBytes(plan.tfTable->size()) +
-                         (plan.density == kOpacityDensity ? cellBound_.growthBytes(cells) : 0);
+                         tf_.growthBytes(plan.tfTable->size()) + cellBound_.growthBytes(cells);
     if (upload)
-      needed +=
-          4 * sizeof(float) * points + 4 * sizeof(std::int32_t) * cells + sizeof(double) * cells;
+      needed += 4 * sizeof(float) * points + packed_.growthBytes(points) +
+                4 * sizeof(std::int32_t) * cells + sizeof(double) * cells;
     if (needed > 0) {
       std::size_t freeBytes = 0, totalBytes = 0;
       PBVR_CUDA_CHECK(cudaMemGetInfo(&freeBytes, &totalBytes));
@@ -365,9 +449,11 @@ class CudaBackend final : public Backend {
     image_.reserve(pixels);
     if (plan.gaussian) unfiltered_.reserve(pixels);
     if (plan.classification == kPre) vertexColor_.reserve(points);
-    counters_.reserve(4);
-    if (plan.density == kOpacityDensity) cellBound_.reserve(cells);
-    if (pixels > hostPixels_) {
+    counters_.reserve(3);
+    boundSum_.reserve(2);
+    cellBound_.reserve(cells);
+    if (upload) packed_.reserve(points);
+    if (plan.imageOnHost && pixels > hostPixels_) {
       if (hostImage_ != nullptr) PBVR_CUDA_CHECK(cudaFreeHost(hostImage_));
       hostImage_ = nullptr;
       hostPixels_ = 0;
@@ -393,7 +479,11 @@ class CudaBackend final : public Backend {
   DeviceBuffer<std::uint64_t> counts_, offsets_, keys_;
   DeviceBuffer<unsigned char> scanTemp_;
   std::size_t scanBytes_ = 0;
-  DeviceBuffer<unsigned long long> counters_;
+  DeviceBuffer<unsigned long long> counters_, boundSum_;
+  DeviceBuffer<PackedPoint> packed_;
+  BudgetCache cache_;
+  int generateBlocks_[3][2] = {};  // per mode: as many as are resident at once
+  double hostCopyMs_ = 0.0;
   Rgba* hostImage_ = nullptr;
   std::size_t hostPixels_ = 0;
 };
@@ -407,6 +497,10 @@ int cudaDeviceCount() {
     return 0;
   }
   return count;
+}
+
+void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host) {
+  PBVR_CUDA_CHECK(cudaMemcpy(host, device, count * sizeof(Rgba), cudaMemcpyDeviceToHost));
 }
 
 std::unique_ptr<Backend> makeCudaBackend() {

@@ -8,6 +8,10 @@ int cudaDeviceCount() {
   return 0;
 }
 
+void copyFromDevice(const Rgba*, std::size_t, Rgba*) {
+  throw BackendUnavailableError("this pbvr was built without CUDA: there is no device image");
+}
+
 std::unique_ptr<Backend> makeCudaBackend() {
   throw BackendUnavailableError(
       "the CUDA backend is not available: this pbvr was built without CUDA (PBVR_WITH_CUDA=OFF)");

@@ -1,0 +1,147 @@
+// Work a scene does not need is skipped, and the image does not change:
+// budgets kept across camera moves, cells outside the view or transparent
+// under the TF drawing no candidates, and the image left on the device.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "pbvr/camera.hpp"
+#include "pbvr/mesh_generators.hpp"
+#include "pbvr/renderer.hpp"
+#include "pbvr/transfer_function.hpp"
+#include "support/backends.hpp"
+#include "support/scenes.hpp"
+
+namespace pbvr {
+namespace {
+
+bool identical(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height && a.pixels.size() == b.pixels.size() &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Rgba)) == 0;
+}
+
+struct SpxView {
+  Scene scene{test::spxMesh().view(), "density"};
+  TransferFunction tf = TransferFunction::preset("rainbow", 0.6f);
+  RenderSettings settings;
+  SpxView() {
+    tf.setRange(scene.scalarMin(), scene.scalarMax());
+    settings.width = 96;
+    settings.height = 72;
+    settings.particleBudget = 300'000;
+  }
+  Camera camera(double azimuth) const {
+    return Camera::frame(scene.bounds(), 96.0 / 72.0, azimuth, 20.0);
+  }
+};
+
+using WorkSkipping = test::BackendTest;
+
+TEST_P(WorkSkipping, PaperModeCameraMovesReuseTheBudget) {
+  SpxView s;
+  Renderer renderer(GetParam());
+  Frame frame = renderer.render(s.scene, s.tf, s.camera(30.0), s.settings);
+  EXPECT_FALSE(frame.stats.budgetReused);
+  renderer.render(s.scene, s.tf, s.camera(75.0), s.settings, frame);
+  EXPECT_TRUE(frame.stats.budgetReused);
+  // The same image as a renderer that computed everything afresh.
+  Renderer fresh(GetParam());
+  const Frame expected = fresh.render(s.scene, s.tf, s.camera(75.0), s.settings);
+  EXPECT_FALSE(expected.stats.budgetReused);
+  EXPECT_TRUE(identical(frame.image, expected.image));
+  EXPECT_EQ(frame.stats.particlesGenerated, expected.stats.particlesGenerated);
+  EXPECT_EQ(frame.stats.particlesEmitted, expected.stats.particlesEmitted);
+
+  // A new seed, TF or budget is a new budget.
+  s.settings.seed = 2;
+  renderer.render(s.scene, s.tf, s.camera(75.0), s.settings, frame);
+  EXPECT_FALSE(frame.stats.budgetReused);
+  s.tf = TransferFunction::preset("rainbow", 0.5f);
+  s.tf.setRange(s.scene.scalarMin(), s.scene.scalarMax());
+  renderer.render(s.scene, s.tf, s.camera(75.0), s.settings, frame);
+  EXPECT_FALSE(frame.stats.budgetReused);
+  s.settings.particleBudget = 200'000;
+  renderer.render(s.scene, s.tf, s.camera(75.0), s.settings, frame);
+  EXPECT_FALSE(frame.stats.budgetReused);
+}
+
+TEST_P(WorkSkipping, OpacityModeRebuildsTheBudgetWhenTheCameraMoves) {
+  // Its density depends on the view (A_sub(z) cos(theta)).
+  SpxView s;
+  s.settings.density = DensityModel::OpacityCorrect;
+  s.settings.unitDistance = 0.3;
+  Renderer renderer(GetParam());
+  Frame frame = renderer.render(s.scene, s.tf, s.camera(30.0), s.settings);
+  renderer.render(s.scene, s.tf, s.camera(30.0), s.settings, frame);
+  EXPECT_TRUE(frame.stats.budgetReused);
+  renderer.render(s.scene, s.tf, s.camera(75.0), s.settings, frame);
+  EXPECT_FALSE(frame.stats.budgetReused);
+}
+
+TEST_P(WorkSkipping, CellsOutsideTheViewDrawNoCandidates) {
+  SpxView s;
+  Renderer renderer(GetParam());
+  // Close in on the centre: much of the mesh is outside the view.
+  Camera close = s.camera(30.0);
+  close.fovYDegrees = 8.0;
+  const Frame frame = renderer.render(s.scene, s.tf, close, s.settings);
+  EXPECT_GT(frame.stats.particlesCulled, frame.stats.particlesGenerated / 10);
+  EXPECT_LT(frame.stats.particlesCulled, frame.stats.particlesGenerated);
+  EXPECT_GT(frame.stats.particlesProjected, 0u);
+  // Looking away from the mesh, every candidate is culled.
+  Camera away = close;
+  for (int k = 0; k < 3; ++k) away.target[k] = 2.0 * close.eye[k] - close.target[k];
+  const Frame empty = renderer.render(s.scene, s.tf, away, s.settings);
+  EXPECT_EQ(empty.stats.particlesCulled, empty.stats.particlesGenerated);
+  EXPECT_EQ(empty.stats.particlesEmitted, 0u);
+}
+
+TEST_P(WorkSkipping, ATfTransparentOver90PercentDrawsAboutATenthOfTheCandidates) {
+  // A uniform box with the scalar x: a TF opaque only over the top tenth of
+  // the range leaves candidates only in the cells that reach it.
+  TetMesh mesh = makeGradedBoxMesh({.cubesPerAxis = 20, .volumeDecades = 0.0});
+  std::vector<double> x;
+  for (std::size_t p = 0; p < mesh.xyz.size(); p += 3) x.push_back(mesh.xyz[p]);
+  mesh.fields = {{"x", x}};
+  const Scene scene(mesh.view(), "x");
+  TransferFunction opaque({{1, 1, 1, 0.5f}, {1, 1, 1, 0.5f}}, scene.scalarMin(), scene.scalarMax());
+  std::vector<Rgba> table(100, Rgba{1, 1, 1, 0.0f});
+  for (int k = 90; k < 100; ++k) table[k].a = 0.5f;
+  const TransferFunction tenth(table, scene.scalarMin(), scene.scalarMax());
+  RenderSettings settings;
+  settings.width = settings.height = 64;
+  settings.particleBudget = 400'000;
+  const Camera camera = Camera::frame(scene.bounds(), 1.0, 30.0, 20.0);
+  Renderer renderer(GetParam());
+  const Frame full = renderer.render(scene, opaque, camera, settings);
+  const Frame sparse = renderer.render(scene, tenth, camera, settings);
+  const double ratio = sparse.stats.expectedCandidates / full.stats.expectedCandidates;
+  // A tenth of the volume, and the layer of cells below the step reaches
+  // into the TF's ramp up to it (to a tenth of the opacity): 0.105.
+  EXPECT_NEAR(ratio, 0.105, 0.005);
+  EXPECT_NEAR(static_cast<double>(sparse.stats.particlesGenerated), sparse.stats.expectedCandidates,
+              5.0 * std::sqrt(sparse.stats.expectedCandidates));
+}
+
+TEST_P(WorkSkipping, DeviceImageEqualsTheHostImage) {
+  SpxView s;
+  Renderer renderer(GetParam());
+  const Frame host = renderer.render(s.scene, s.tf, s.camera(30.0), s.settings);
+  s.settings.imageMemory = ImageMemory::Device;
+  const Frame device = renderer.render(s.scene, s.tf, s.camera(30.0), s.settings);
+  if (GetParam() == BackendKind::Cuda) {
+    ASSERT_NE(device.devicePixels, nullptr);
+    EXPECT_TRUE(device.image.pixels.empty());
+    EXPECT_EQ(device.stats.stage("host_copy"), 0.0);
+  } else {
+    EXPECT_EQ(device.devicePixels, nullptr);  // the CPU backend's memory is the host's
+  }
+  EXPECT_TRUE(identical(hostImage(device), host.image));
+}
+
+PBVR_INSTANTIATE_FOR_BACKENDS(WorkSkipping);
+
+}  // namespace
+}  // namespace pbvr
