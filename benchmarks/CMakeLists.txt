@@ -52,3 +52,12 @@ if(PBVR_WITH_VTK)
   # The VTK peers need VTK's rendering modules; builds without VTK never see them.
   add_subdirectory(vtk_peers)
 endif()
+
+# The GPU's own limits for each stage (memset, copy, 64-bit atomics, Philox,
+# download), against which bench_render's stages are reported.
+if(PBVR_WITH_CUDA)
+  add_executable(bench_gpu_limits gpu_limits.cu)
+  target_include_directories(bench_gpu_limits PRIVATE ${RANDOM123_INCLUDE_DIR})
+  set_target_properties(bench_gpu_limits PROPERTIES CUDA_RUNTIME_LIBRARY Static)
+  target_compile_options(bench_gpu_limits PRIVATE --expt-relaxed-constexpr)
+endif()

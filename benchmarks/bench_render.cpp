@@ -41,11 +41,16 @@ constexpr double kGpuMinTimeSeconds = 1.0;
 constexpr double kGpuWarmUpSeconds = 0.2;
 
 struct FrameCase {
-  std::string mesh;  // "rfa", "dragon" or "spx"
+  std::string mesh;  // "rfa", "dragon", "spx" or "bluntfin"
   int width = 1200;
   int height = 800;
   int subpixelLevel = 3;
   std::uint64_t particles = 6'000'000;
+  /// Fraction of the scalar range (its low end) the TF makes transparent; the
+  /// rest is the preset's ramp.
+  double transparent = 0.0;
+  bool imageOnDevice = false;
+  bool cameraOnly = false;  // every frame the same seed, a new camera: the budget is kept
 };
 
 std::string dataDir() {
@@ -58,9 +63,11 @@ TetMesh loadMesh(const std::string& name) {
   // Dragon has ~580,000. Graded boxes of the same size and spread stand in for both.
   if (name == "rfa") return makeGradedBoxMesh({.cubesPerAxis = 21, .volumeDecades = 4.0});
   if (name == "dragon") return makeGradedBoxMesh({.cubesPerAxis = 46, .volumeDecades = 4.0});
-  const std::string path = dataDir() + "/spx.inp";
+  // Blunt Fin as pbvr-convert writes it (the GPU machine has no VTK).
+  const std::string path = dataDir() + (name == "spx" ? "/spx.inp" : "/" + name + ".pbvm");
   if (!std::filesystem::exists(path))
-    throw FileError(path + " not found: set PBVR_DATA_DIR to the folder with spx.inp");
+    throw FileError(path + " not found: set PBVR_DATA_DIR to the folder with spx.inp (and " +
+                    "bluntfin.pbvm, from pbvr-convert bluntfin.vtu bluntfin.pbvm --field Density)");
   return readMesh(path);
 }
 
@@ -71,7 +78,8 @@ const Scene& sceneFor(const std::string& name) {
   auto found = scenes.find(name);
   if (found == scenes.end()) {
     const TetMesh mesh = loadMesh(name);
-    const std::string field = name == "spx" ? mesh.fields.at(0).name : "radial";
+    const std::string field =
+        name == "rfa" || name == "dragon" ? std::string("radial") : mesh.fields.at(0).name;
     found = scenes.emplace(name, std::make_unique<Scene>(mesh.view(), field)).first;
   }
   return *found->second;
@@ -100,6 +108,8 @@ struct FrameTotals {
   std::int64_t cells = 0;
   double generated = 0.0;
   double emitted = 0.0;
+  double culled = 0.0;
+  double projected = 0.0;
   double totalMs = 0.0;
   std::vector<double> frameMs;                          // for the median
   std::vector<std::pair<std::string, double>> stageMs;  // pipeline order
@@ -109,6 +119,8 @@ struct FrameTotals {
     cells = stats.cells;
     generated += static_cast<double>(stats.particlesGenerated);
     emitted += static_cast<double>(stats.particlesEmitted);
+    culled += static_cast<double>(stats.particlesCulled);
+    projected += static_cast<double>(stats.particlesProjected);
     totalMs += stats.totalMs;
     frameMs.push_back(stats.totalMs);
     for (const auto& [stage, ms] : stats.stageMs) {
@@ -129,7 +141,16 @@ struct FrameTotals {
     state.counters["particles_emitted_per_s"] = seconds > 0.0 ? emitted / seconds : 0.0;
     state.counters["generated"] = generated / frameCount;
     state.counters["emitted"] = emitted / frameCount;
+    state.counters["culled"] = culled / frameCount;
+    state.counters["projected"] = projected / frameCount;
     state.counters["cells"] = static_cast<double>(cells);
+    // The generation stage alone: candidates drawn (not culled) and particles
+    // projected (each one atomic minimum) per second of it.
+    for (const auto& [stage, ms] : stageMs)
+      if (stage == "generate" && ms > 0.0) {
+        state.counters["generate_candidates_per_s"] = (generated - culled) / (ms / 1000.0);
+        state.counters["generate_projected_per_s"] = projected / (ms / 1000.0);
+      }
     for (const auto& [stage, ms] : stageMs) state.counters[counterName(stage)] = ms / frameCount;
     state.counters["total_ms"] = totalMs / frameCount;
     // The median frame, less sensitive to a stray slow frame than the mean.
@@ -143,6 +164,12 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
   try {
     const Scene& scene = sceneFor(frameCase.mesh);
     TransferFunction tf = TransferFunction::preset(kPreset, kMaxOpacity);
+    if (frameCase.transparent > 0.0) {
+      std::vector<Rgba> table = tf.table();
+      const auto clear = static_cast<std::size_t>(frameCase.transparent * table.size());
+      for (std::size_t k = 0; k < clear && k < table.size(); ++k) table[k].a = 0.0f;
+      tf = TransferFunction(table, 0.0f, 1.0f);
+    }
     tf.setRange(scene.scalarMin(), scene.scalarMax());
     RenderSettings settings;
     settings.width = frameCase.width;
@@ -150,7 +177,8 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
     settings.subpixelLevel = frameCase.subpixelLevel;
     settings.particleBudget = frameCase.particles;
     settings.classification = Classification::Post;
-    const Camera camera =
+    if (frameCase.imageOnDevice) settings.imageMemory = ImageMemory::Device;
+    Camera camera =
         Camera::frame(scene.bounds(), static_cast<double>(frameCase.width) / frameCase.height,
                       kAzimuthDegrees, kElevationDegrees);
     Renderer& renderer = rendererFor(backend);
@@ -159,9 +187,18 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
     // every timed frame still computes its budget, since the rounding depends on the seed.
     Frame frame = renderer.render(scene, tf, camera, settings);
     FrameTotals totals;
+    double azimuth = kAzimuthDegrees;
     for (auto _ : state) {
-      // New seeds each frame, as progressive accumulation renders them.
-      ++settings.seed;
+      if (frameCase.cameraOnly) {
+        // A viewer turning the mesh: the budget is kept from frame to frame.
+        azimuth += 1.0;
+        camera =
+            Camera::frame(scene.bounds(), static_cast<double>(frameCase.width) / frameCase.height,
+                          azimuth, kElevationDegrees);
+      } else {
+        // New seeds each frame, as progressive accumulation renders them.
+        ++settings.seed;
+      }
       renderer.render(scene, tf, camera, settings, frame);  // reuses the image memory
       state.SetIterationTime(frame.stats.totalMs / 1000.0);
       totals.add(frame.stats);
@@ -192,24 +229,62 @@ void registerAll() {
   if (cudaAvailable()) backends.push_back(BackendKind::Cuda);
   const FrameCase rfa{.mesh = "rfa"};
   const FrameCase dragon{.mesh = "dragon", .particles = 60'000'000};
+  const FrameCase bluntfin{.mesh = "bluntfin", .particles = 60'000'000};
   const FrameCase spx{.mesh = "spx", .width = 512, .height = 512, .particles = 1'000'000};
   for (const BackendKind backend : backends) {
     const std::string suffix(backendName(backend));
+    const bool gpu = backend == BackendKind::Cuda;
     registerFrame("BM_Frame/rfa/" + suffix, rfa, backend);
     registerFrame("BM_Frame/dragon/" + suffix, dragon, backend);
+    registerFrame("BM_Frame/bluntfin/" + suffix, bluntfin, backend);
     registerFrame("BM_Frame/spx/" + suffix, spx, backend);
-    for (const int level : {1, 2, 3, 4, 8}) {
-      FrameCase sweep = rfa;
-      sweep.subpixelLevel = level;
-      registerFrame("BM_SubpixelLevel/rfa/" + suffix + "/level:" + std::to_string(level), sweep,
-                    backend);
+    if (gpu) {
+      // The image left in GPU memory (ImageMemory::Device): no download.
+      for (FrameCase frameCase : {dragon, bluntfin}) {
+        frameCase.imageOnDevice = true;
+        registerFrame("BM_FrameDeviceImage/" + frameCase.mesh + "/" + suffix, frameCase, backend);
+        frameCase.cameraOnly = true;
+        registerFrame("BM_CameraMove/" + frameCase.mesh + "/" + suffix, frameCase, backend);
+      }
     }
-    for (const std::uint64_t millions : {1, 4, 16, 64}) {
-      FrameCase sweep = rfa;
-      sweep.particles = millions * 1'000'000;
+    // A TF transparent over the low part of the range: cells that stay below
+    // it draw no candidates.
+    for (const int percent : {0, 50, 90}) {
+      FrameCase sweep = gpu ? dragon : rfa;
+      sweep.transparent = percent / 100.0;
       registerFrame(
-          "BM_ParticleCount/rfa/" + suffix + "/particles:" + std::to_string(millions) + "M", sweep,
-          backend);
+          "BM_Transparent/" + sweep.mesh + "/" + suffix + "/percent:" + std::to_string(percent),
+          sweep, backend);
+    }
+    for (const int level : {1, 2, 3, 4, 8}) {
+      FrameCase sweep = gpu ? dragon : rfa;
+      sweep.subpixelLevel = level;
+      registerFrame(
+          "BM_SubpixelLevel/" + sweep.mesh + "/" + suffix + "/level:" + std::to_string(level),
+          sweep, backend);
+    }
+    const std::vector<std::uint64_t> millions =
+        gpu ? std::vector<std::uint64_t>{1, 4, 16, 64, 256, 1024}
+            : std::vector<std::uint64_t>{1, 4, 16, 64};
+    for (const std::uint64_t m : millions) {
+      FrameCase sweep = gpu ? dragon : rfa;
+      sweep.particles = m * 1'000'000;
+      registerFrame(
+          "BM_ParticleCount/" + sweep.mesh + "/" + suffix + "/particles:" + std::to_string(m) + "M",
+          sweep, backend);
+    }
+    if (gpu) {
+      const std::pair<int, int> sizes[] = {
+          {640, 480}, {1200, 800}, {1920, 1080}, {3840, 2160}, {7680, 4320}};
+      for (const auto& [width, height] : sizes) {
+        FrameCase sweep = dragon;
+        sweep.width = width;
+        sweep.height = height;
+        sweep.imageOnDevice = true;
+        registerFrame("BM_ImageSize/dragon/" + suffix + "/size:" + std::to_string(width) + "x" +
+                          std::to_string(height),
+                      sweep, backend);
+      }
     }
   }
   benchmark::AddCustomContext("pbvr_cuda_available", cudaAvailable() ? "yes" : "no");

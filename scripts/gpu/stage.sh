@@ -12,9 +12,11 @@ cmake -S . -B gpu/build -G Ninja -DCMAKE_CUDA_ARCHITECTURES=90 -DPBVR_WITH_CUDA=
 cmake --build gpu/build -j2
 rm -rf gpu/stage && mkdir -p gpu/stage/data
 cp gpu/build/bin/pbvr_tests gpu/build/bin/bench_render gpu/build/bin/pbvr-render \
-   gpu/build/bin/bench_error_vs_time \
+   gpu/build/bin/bench_error_vs_time gpu/build/bin/bench_gpu_limits \
    gpu/build/bin/libbenchmark.so.1* gpu/stage/
 cp "$data/spx.inp" gpu/stage/data/
+# bench_render reads Blunt Fin as .pbvm (pbvr-convert makes it; the GPU machine has no VTK).
+if [ -f gpu/refs/bluntfin.pbvm ]; then cp gpu/refs/bluntfin.pbvm gpu/stage/data/; fi
 cp scripts/gpu/run.sh scripts/gpu/sweep.sh gpu/stage/
 # Cached reference images and converted VTK meshes for bench_error_vs_time
 # (made here: the GPU machine has no VTK, and references take CPU minutes).

@@ -144,11 +144,15 @@ __global__ void __launch_bounds__(kBlock)
       bool skip = cellCulled(data, frame);
       while (g < end) {
         if (g >= cellEnd) {  // on to the next cell with candidates
-          do {
-            ++cell;
-            cellStart = cellEnd;
+          ++cell;
+          cellEnd = offsets[cell + 1];
+          // Cells the TF makes transparent have none and can come in long
+          // runs: past an empty cell, search instead of stepping.
+          if (cellEnd <= g) {
+            cell = findCell(offsets, cell + 1, blockCells[1], g);
             cellEnd = offsets[cell + 1];
-          } while (cellEnd <= g);
+          }
+          cellStart = offsets[cell];
           data = loadCell(scene, cell, Classification);
           skip = cellCulled(data, frame);
         }
@@ -163,8 +167,12 @@ __global__ void __launch_bounds__(kBlock)
         emitted += p.emitted;
         if (p.inView) {
           ++projected;
-          atomicMin(reinterpret_cast<unsigned long long*>(keys + p.subpixel),
-                    static_cast<unsigned long long>(p.key));
+          // The buffer only ever decreases, so a value read here, however
+          // stale, is at least the current one: a key not below it cannot
+          // win, and its atomic is saved.
+          if (p.key < keys[p.subpixel])
+            atomicMin(reinterpret_cast<unsigned long long*>(keys + p.subpixel),
+                      static_cast<unsigned long long>(p.key));
         }
         ++g;
       }
@@ -309,13 +317,15 @@ class CudaBackend final : public Backend {
           plan.density, volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume,
           boundSum_.data(), plan.particleBudget, plan.seed, cells, counts_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
-      mark("budget");
+    }
+    mark("budget");  // kept stages still report (0 ms), so every frame lists the same stages
+    if (!countsHeld) {
       PBVR_CUDA_CHECK(cudaMemsetAsync(offsets_.data(), 0, sizeof(std::uint64_t), stream_));
       std::size_t scanBytes = scanBytes_;
       PBVR_CUDA_CHECK(cub::DeviceScan::InclusiveSum(scanTemp_.data(), scanBytes, counts_.data(),
                                                     offsets_.data() + 1, cells, stream_));
-      mark("scan");
     }
+    mark("scan");
 
     // counters_: emitted, projected, culled.
     PBVR_CUDA_CHECK(cudaMemsetAsync(counters_.data(), 0, 3 * sizeof(unsigned long long), stream_));
