@@ -21,6 +21,7 @@ add_library(pbvr STATIC
   src/cpu/host_buffer.cpp
   src/cpu/cell_bounds.cpp
   src/cpu/tile_bins.cpp
+  src/cpu/simd_sampling.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp
   src/io/pfm_format.cpp
@@ -43,6 +44,11 @@ target_compile_features(pbvr PUBLIC cxx_std_20)
 target_compile_options(pbvr PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
 target_link_libraries(pbvr PUBLIC Threads::Threads)
+# The batched sampler must round as the scalar core code does (and as nvcc
+# with --fmad=false does): no fused multiply-adds, even where the target has them.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/cpu/simd_sampling.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
 
 if(PBVR_WITH_CUDA)
   target_sources(pbvr PRIVATE src/cuda/cuda_backend.cu)

@@ -11,6 +11,7 @@ add_executable(pbvr_tests
   test_budget.cpp
   test_convergence.cpp
   test_cpu_binning.cpp
+  test_cpu_simd.cpp
   test_emission.cpp
   test_image_metrics.cpp
   test_io.cpp

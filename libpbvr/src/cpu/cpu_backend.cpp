@@ -7,6 +7,7 @@
 // several passes, each over the next range of them.
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -21,6 +22,7 @@
 #include "cpu/cell_bounds.hpp"
 #include "cpu/host_buffer.hpp"
 #include "cpu/parallel_for.hpp"
+#include "cpu/simd_sampling.hpp"
 #include "cpu/system_memory.hpp"
 #include "cpu/tile_bins.hpp"
 #include "huge_pages.hpp"
@@ -176,6 +178,8 @@ class CpuBackend final : public Backend {
     ParticleFrame particleFrame = anyMode;
     particleFrame.classification = Classification;
     particleFrame.density = Density;
+    // The batched sampler where this CPU and mode have one: the same results, bit for bit.
+    const ChunkSampler batched = simdChunkSampler(Classification, Density);
     const std::uint64_t* first = firstCandidate_.data();
     const std::int64_t cells = view.cellCount;
     // The cell that holds candidate `begin`: the last one starting at or before it.
@@ -186,6 +190,21 @@ class CpuBackend final : public Backend {
       const std::uint64_t last = std::min(first[c + 1], end) - first[c];
       if (cellCulled(cell, particleFrame)) {
         counters.culled += first[c] + last - g;
+        g = first[c] + last;
+        continue;
+      }
+      if (batched != nullptr) {
+        SampledChunk chunk;
+        for (std::uint64_t k = g - first[c]; k < last; k += kSimdChunk) {
+          const int count = static_cast<int>(std::min<std::uint64_t>(kSimdChunk, last - k));
+          batched(cell, particleFrame, static_cast<std::uint64_t>(c), k, count, chunk);
+          counters.emitted += static_cast<std::uint64_t>(std::popcount(chunk.emitted));
+          for (std::uint64_t lanes = chunk.inView; lanes != 0; lanes &= lanes - 1) {
+            const int lane = std::countr_zero(lanes);
+            ++counters.projected;
+            writer.push(chunk.subpixel[lane], chunk.key[lane]);
+          }
+        }
         g = first[c] + last;
         continue;
       }

@@ -1,0 +1,181 @@
+// The CPU backend's batched sampler (cpu/simd_sampling.hpp) against the
+// scalar sampleParticle, candidate by candidate and bit for bit: emission,
+// visibility, subpixel and key, over random cells, seeds, transfer functions,
+// cameras (points in front of, inside, beside and behind the frustum, cells cut
+// by the near plane) and both density models. The CUDA backend runs the scalar
+// code, so any difference would break the CPU-CUDA bit-identity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/particle.hpp"
+#include "cpu/simd_sampling.hpp"
+#include "frame_plan.hpp"
+#include "pbvr/camera.hpp"
+
+namespace pbvr::detail {
+namespace {
+
+struct Mismatches {
+  std::uint64_t candidates = 0, emitted = 0, inView = 0, logarithm = 0, failures = 0;
+};
+
+std::vector<Rgba> randomTable(std::mt19937_64& rng, int size, bool opaque) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<Rgba> table(static_cast<std::size_t>(size));
+  for (Rgba& entry : table) {
+    entry = {unit(rng), unit(rng), unit(rng), unit(rng)};
+    const float pick = unit(rng);
+    if (pick < 0.15f) entry.a = 0.0f;
+    if (opaque && pick > 0.7f) entry.a = pick > 0.9f ? 1.0f : 0.999f - 0.01f * unit(rng);
+  }
+  return table;
+}
+
+Camera randomCamera(std::mt19937_64& rng, bool orthographic) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double distance = 2.0 + 3.0 * unit(rng);
+  Camera camera =
+      Camera::orbit({0.1 * unit(rng), 0.0, -0.1 * unit(rng)}, distance, 360.0 * unit(rng),
+                    160.0 * unit(rng) - 80.0, 1.5, 20.0 + 60.0 * unit(rng));
+  // Near and far planes through the cloud of cells, so both cut some.
+  camera.nearPlane = std::max(0.05, distance - 1.0 - unit(rng));
+  camera.farPlane = distance + 0.5 + unit(rng);
+  camera.projection = orthographic ? Projection::Orthographic : Projection::Perspective;
+  camera.orthoHeight = 1.0 + 2.0 * unit(rng);
+  return camera;
+}
+
+CellData randomCell(std::mt19937_64& rng, float scalarLo, float scalarHi) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  CellData cell{};
+  // Cells from tiny to as large as the view; some beside or behind it.
+  const float size = std::pow(10.0f, -3.0f + 3.3f * unit(rng));
+  const float centre[3] = {4.0f * unit(rng) - 2.0f, 4.0f * unit(rng) - 2.0f,
+                           4.0f * unit(rng) - 2.0f};
+  for (int k = 0; k < 4; ++k) {
+    cell.x[k] = centre[0] + size * (unit(rng) - 0.5f);
+    cell.y[k] = centre[1] + size * (unit(rng) - 0.5f);
+    cell.z[k] = centre[2] + size * (unit(rng) - 0.5f);
+    cell.scalar[k] = scalarLo + (scalarHi - scalarLo) * unit(rng);
+  }
+  return cell;
+}
+
+void compareCell(const CellData& cell, const ParticleFrame& frame, std::uint64_t cellId,
+                 std::uint64_t firstIndex, int count, ChunkSampler sampler, Mismatches& m) {
+  SampledChunk chunk;
+  sampler(cell, frame, cellId, firstIndex, count, chunk);
+  if (count < 64) {
+    EXPECT_EQ(chunk.emitted >> count, 0u) << "bits past the candidates";
+    EXPECT_EQ(chunk.inView >> count, 0u) << "bits past the candidates";
+  }
+  for (int i = 0; i < count; ++i) {
+    const std::uint64_t index = firstIndex + static_cast<std::uint64_t>(i);
+    const ParticleResult p = sampleParticle(cell, frame, cellId, index);
+    const bool emitted = (chunk.emitted >> i) & 1u, inView = (chunk.inView >> i) & 1u;
+    ++m.candidates;
+    m.emitted += p.emitted;
+    m.inView += p.inView;
+    bool same = emitted == p.emitted && inView == p.inView;
+    if (same && p.inView) same = chunk.subpixel[i] == p.subpixel && chunk.key[i] == p.key;
+    if (!same && ++m.failures <= 10)
+      ADD_FAILURE() << "cell " << cellId << " candidate " << index << ": batched emitted "
+                    << emitted << " inView " << inView << " subpixel " << chunk.subpixel[i]
+                    << " key " << chunk.key[i] << ", scalar " << p.emitted << " " << p.inView << " "
+                    << p.subpixel << " " << p.key;
+
+    // Count the candidates the squeeze leaves to the logarithm, to show the
+    // scalar fallback ran (the same arithmetic as keepCandidate's).
+    if (frame.density == kOpacityDensity) {
+      const RandomWords r = randomWords(frame.seed, cellId, index, RandomPurpose::Particle);
+      const Barycentric w =
+          glassnerFold(unitOpenFloat(r.w[0]), unitOpenFloat(r.w[1]), unitOpenFloat(r.w[2]));
+      const float alpha = lookupTf(frame.tf, weigh(w, cell.scalar)).a;
+      const float px = weigh(w, cell.x), py = weigh(w, cell.y), pz = weigh(w, cell.z);
+      const Projected q = projectPoint(frame.projection, px, py, pz);
+      if (!q.inView) continue;
+      const ProjectionView& v = frame.projection;
+      const float dx = px - v.eye[0], dy = py - v.eye[1], dz = pz - v.eye[2];
+      const double z = q.depth;
+      const double weight =
+          v.orthographic ? 1.0
+                         : static_cast<double>(::sqrtf(dx * dx + dy * dy + dz * dz)) / (z * z * z);
+      const double threshold = static_cast<double>(unitOpenFloat(r.w[3])) * cell.bound;
+      const double a =
+          alpha < kMaxCorrectOpacity ? (alpha > 0.0f ? alpha : 0.0f) : kMaxCorrectOpacity;
+      m.logarithm += !(threshold < a * weight) && !(threshold * (1.0 - a) >= a * weight);
+    }
+  }
+}
+
+void runModel(int density, int classification) {
+  const ChunkSampler sampler = simdChunkSampler(classification, density);
+  if (sampler == nullptr) GTEST_SKIP() << "no batched sampler on this CPU";
+  std::mt19937_64 rng(0x5eed + density * 7 + classification);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  Mismatches m;
+  for (int scene = 0; scene < 24; ++scene) {
+    const int sizes[] = {2, 3, 17, 256, 1024};
+    const std::vector<Rgba> table =
+        randomTable(rng, sizes[scene % 5], density == kOpacityDensity && scene % 2 == 0);
+    const float rangeMin = -1.0f + unit(rng), rangeMax = rangeMin + 0.1f + 2.0f * unit(rng);
+    const Camera camera = randomCamera(rng, scene % 4 == 3);
+    const int widthSub = 64 + static_cast<int>(rng() % 2048),
+              heightSub = 64 + static_cast<int>(rng() % 2048);
+    ParticleFrame frame{
+        rng(), makeTfView(table.data(), static_cast<int>(table.size()), rangeMin, rangeMax),
+        makeProjection(camera, widthSub, heightSub), classification, density};
+    for (int c = 0; c < 300; ++c) {
+      CellData cell = randomCell(rng, rangeMin - 0.3f, rangeMax + 0.3f);
+      if (c == 7) cell.scalar[2] = std::numeric_limits<float>::quiet_NaN();
+      const float maxOpacity = cellMaxOpacity(cell, frame.tf, classification);
+      if (density == kPaperDensity) {
+        cell.bound = maxOpacity;
+      } else {
+        const CellInView corners = cellInView(frame.projection, cell.x, cell.y, cell.z);
+        cell.bound = cellDensityBound(frame.projection, corners, maxOpacity);
+        // A bound of 0 keeps nothing; scale others so the squeeze often fails.
+        if (cell.bound == 0.0) cell.bound = 10.0 * unit(rng);
+        if (c % 3 == 0) cell.bound *= 0.05 + unit(rng);
+      }
+      // Cell ids and candidate indices beyond 32 bits, including a carry
+      // from the low to the high counter word inside a batch.
+      const std::uint64_t cellId = c % 5 == 0 ? (std::uint64_t{c} << 33) + 3 : rng() % 10000000;
+      std::uint64_t firstIndex = rng() % 5000;
+      if (c % 11 == 0) firstIndex = (std::uint64_t{1} << 32) - 1 - rng() % 40;
+      const int count = 1 + static_cast<int>(rng() % kSimdChunk);
+      compareCell(cell, frame, cellId, firstIndex, count, sampler, m);
+    }
+  }
+  EXPECT_EQ(m.failures, 0u) << "of " << m.candidates << " candidates";
+  // The comparison covered emitted and rejected, visible and hidden candidates.
+  EXPECT_GT(m.candidates, 100000u);
+  EXPECT_GT(m.emitted, m.candidates / 50);
+  EXPECT_LT(m.emitted, m.candidates);
+  EXPECT_GT(m.inView, 0u);
+  if (density == kPaperDensity) EXPECT_LT(m.inView, m.emitted);
+  if (density == kOpacityDensity) EXPECT_GT(m.logarithm, 20u);
+}
+
+TEST(CpuSimd, PaperDensityMatchesScalar) {
+  runModel(kPaperDensity, kPost);
+}
+TEST(CpuSimd, OpacityDensityMatchesScalar) {
+  runModel(kOpacityDensity, kPost);
+}
+TEST(CpuSimd, PixelClassificationMatchesScalar) {
+  runModel(kOpacityDensity, kPixel);
+}
+
+TEST(CpuSimd, PreClassificationStaysScalar) {
+  EXPECT_EQ(simdChunkSampler(kPre, kPaperDensity), nullptr);
+  EXPECT_EQ(simdChunkSampler(kPre, kOpacityDensity), nullptr);
+}
+
+}  // namespace
+}  // namespace pbvr::detail
