@@ -66,28 +66,43 @@ CellData randomCell(std::mt19937_64& rng, float scalarLo, float scalarHi) {
   return cell;
 }
 
-void compareCell(const CellData& cell, const ParticleFrame& frame, std::uint64_t cellId,
-                 std::uint64_t firstIndex, int count, ChunkSampler sampler, Mismatches& m) {
-  SampledChunk chunk;
-  sampler(cell, frame, cellId, firstIndex, count, chunk);
-  if (count < 64) {
-    EXPECT_EQ(chunk.emitted >> count, 0u) << "bits past the candidates";
-    EXPECT_EQ(chunk.inView >> count, 0u) << "bits past the candidates";
+struct Candidate {
+  const CellData* cell;
+  std::uint64_t cellId, index;
+};
+
+/// One batch through the sampler, each lane against sampleParticle.
+void compareBatch(const std::vector<Candidate>& batch, const ParticleFrame& frame,
+                  BatchSampler sampler, Mismatches& m) {
+  CellSlots slots;
+  CandidateLanes lanes;
+  for (const Candidate& c : batch) {
+    int slot = -1;  // cells drawn twice share a slot
+    for (int s = 0; s < slots.count; ++s)
+      if (slots.cellId[s] == c.cellId) slot = s;
+    if (slot < 0) slot = slots.add(*c.cell, c.cellId);
+    lanes.slot[lanes.count] = slot;
+    lanes.index[lanes.count++] = c.index;
   }
-  for (int i = 0; i < count; ++i) {
-    const std::uint64_t index = firstIndex + static_cast<std::uint64_t>(i);
+  LaneResults results;
+  sampler(slots, lanes, frame, results);
+  EXPECT_EQ(results.emitted >> lanes.count, 0u) << "bits past the lanes";
+  EXPECT_EQ(results.inView >> lanes.count, 0u) << "bits past the lanes";
+  for (int i = 0; i < lanes.count; ++i) {
+    const CellData& cell = *batch[i].cell;
+    const std::uint64_t cellId = batch[i].cellId, index = batch[i].index;
     const ParticleResult p = sampleParticle(cell, frame, cellId, index);
-    const bool emitted = (chunk.emitted >> i) & 1u, inView = (chunk.inView >> i) & 1u;
+    const bool emitted = (results.emitted >> i) & 1u, inView = (results.inView >> i) & 1u;
     ++m.candidates;
     m.emitted += p.emitted;
     m.inView += p.inView;
     bool same = emitted == p.emitted && inView == p.inView;
-    if (same && p.inView) same = chunk.subpixel[i] == p.subpixel && chunk.key[i] == p.key;
+    if (same && p.inView) same = results.subpixel[i] == p.subpixel && results.key[i] == p.key;
     if (!same && ++m.failures <= 10)
       ADD_FAILURE() << "cell " << cellId << " candidate " << index << ": batched emitted "
-                    << emitted << " inView " << inView << " subpixel " << chunk.subpixel[i]
-                    << " key " << chunk.key[i] << ", scalar " << p.emitted << " " << p.inView << " "
-                    << p.subpixel << " " << p.key;
+                    << emitted << " inView " << inView << " subpixel " << results.subpixel[i]
+                    << " key " << results.key[i] << ", scalar " << p.emitted << " " << p.inView
+                    << " " << p.subpixel << " " << p.key;
 
     // Count the candidates the squeeze leaves to the logarithm, to show the
     // scalar fallback ran (the same arithmetic as keepCandidate's).
@@ -114,7 +129,7 @@ void compareCell(const CellData& cell, const ParticleFrame& frame, std::uint64_t
 }
 
 void runModel(int density, int classification) {
-  const ChunkSampler sampler = simdChunkSampler(classification, density);
+  const BatchSampler sampler = simdBatchSampler(classification, density);
   if (sampler == nullptr) GTEST_SKIP() << "no batched sampler on this CPU";
   std::mt19937_64 rng(0x5eed + density * 7 + classification);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
@@ -130,8 +145,11 @@ void runModel(int density, int classification) {
     ParticleFrame frame{
         rng(), makeTfView(table.data(), static_cast<int>(table.size()), rangeMin, rangeMax),
         makeProjection(camera, widthSub, heightSub), classification, density};
-    for (int c = 0; c < 300; ++c) {
-      CellData cell = randomCell(rng, rangeMin - 0.3f, rangeMax + 0.3f);
+    std::vector<CellData> cells(400);
+    std::vector<std::uint64_t> ids(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      CellData& cell = cells[c];
+      cell = randomCell(rng, rangeMin - 0.3f, rangeMax + 0.3f);
       if (c == 7) cell.scalar[2] = std::numeric_limits<float>::quiet_NaN();
       const float maxOpacity = cellMaxOpacity(cell, frame.tf, classification);
       if (density == kPaperDensity) {
@@ -143,13 +161,25 @@ void runModel(int density, int classification) {
         if (cell.bound == 0.0) cell.bound = 10.0 * unit(rng);
         if (c % 3 == 0) cell.bound *= 0.05 + unit(rng);
       }
-      // Cell ids and candidate indices beyond 32 bits, including a carry
-      // from the low to the high counter word inside a batch.
-      const std::uint64_t cellId = c % 5 == 0 ? (std::uint64_t{c} << 33) + 3 : rng() % 10000000;
-      std::uint64_t firstIndex = rng() % 5000;
-      if (c % 11 == 0) firstIndex = (std::uint64_t{1} << 32) - 1 - rng() % 40;
-      const int count = 1 + static_cast<int>(rng() % kSimdChunk);
-      compareCell(cell, frame, cellId, firstIndex, count, sampler, m);
+      // Cell ids beyond 32 bits.
+      ids[c] = c % 5 == 0 ? (std::uint64_t{c} << 33) + 3 : 10000000 * c + rng() % 10000000;
+    }
+    // Batches as the backend makes them: runs of consecutive candidates of
+    // consecutive cells, 1 to 16 lanes, some from a single cell, some
+    // crossing 2^32 in the candidate index.
+    std::size_t next = 0;
+    for (int b = 0; b < 1500; ++b) {
+      const int laneCount = 1 + static_cast<int>(rng() % kSimdLanes);
+      std::vector<Candidate> batch;
+      while (static_cast<int>(batch.size()) < laneCount) {
+        const std::size_t c = next++ % cells.size();
+        std::uint64_t index = rng() % 5000;
+        if (c % 11 == 0) index = (std::uint64_t{1} << 32) - 1 - rng() % 12;
+        const int run = 1 + static_cast<int>(rng() % (b % 4 == 0 ? kSimdLanes : 5));
+        for (int i = 0; i < run && static_cast<int>(batch.size()) < laneCount; ++i)
+          batch.push_back({&cells[c], ids[c], index + static_cast<std::uint64_t>(i)});
+      }
+      compareBatch(batch, frame, sampler, m);
     }
   }
   EXPECT_EQ(m.failures, 0u) << "of " << m.candidates << " candidates";
@@ -173,8 +203,8 @@ TEST(CpuSimd, PixelClassificationMatchesScalar) {
 }
 
 TEST(CpuSimd, PreClassificationStaysScalar) {
-  EXPECT_EQ(simdChunkSampler(kPre, kPaperDensity), nullptr);
-  EXPECT_EQ(simdChunkSampler(kPre, kOpacityDensity), nullptr);
+  EXPECT_EQ(simdBatchSampler(kPre, kPaperDensity), nullptr);
+  EXPECT_EQ(simdBatchSampler(kPre, kOpacityDensity), nullptr);
 }
 
 }  // namespace

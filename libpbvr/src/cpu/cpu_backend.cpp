@@ -179,7 +179,23 @@ class CpuBackend final : public Backend {
     particleFrame.classification = Classification;
     particleFrame.density = Density;
     // The batched sampler where this CPU and mode have one: the same results, bit for bit.
-    const ChunkSampler batched = simdChunkSampler(Classification, Density);
+    const BatchSampler batched = simdBatchSampler(Classification, Density);
+    CellSlots slots;
+    CandidateLanes lanes;
+    LaneResults results;
+    auto flush = [&] {
+      if (lanes.count > 0) {
+        batched(slots, lanes, particleFrame, results);
+        counters.emitted += static_cast<std::uint64_t>(std::popcount(results.emitted));
+        for (std::uint32_t inView = results.inView; inView != 0; inView &= inView - 1) {
+          const int lane = std::countr_zero(inView);
+          ++counters.projected;
+          writer.push(results.subpixel[lane], results.key[lane]);
+        }
+      }
+      slots.count = 0;
+      lanes.count = 0;
+    };
     const std::uint64_t* first = firstCandidate_.data();
     const std::int64_t cells = view.cellCount;
     // The cell that holds candidate `begin`: the last one starting at or before it.
@@ -194,17 +210,23 @@ class CpuBackend final : public Backend {
         continue;
       }
       if (batched != nullptr) {
-        SampledChunk chunk;
-        for (std::uint64_t k = g - first[c]; k < last; k += kSimdChunk) {
-          const int count = static_cast<int>(std::min<std::uint64_t>(kSimdChunk, last - k));
-          batched(cell, particleFrame, static_cast<std::uint64_t>(c), k, count, chunk);
-          counters.emitted += static_cast<std::uint64_t>(std::popcount(chunk.emitted));
-          for (std::uint64_t lanes = chunk.inView; lanes != 0; lanes &= lanes - 1) {
-            const int lane = std::countr_zero(lanes);
-            ++counters.projected;
-            writer.push(chunk.subpixel[lane], chunk.key[lane]);
+        // Candidates of consecutive cells share batches.
+        std::uint64_t k = g - first[c];
+        int slot = slots.add(cell, static_cast<std::uint64_t>(c));
+        while (k < last) {
+          if (lanes.count == kSimdLanes) {
+            flush();
+            slot = slots.add(cell, static_cast<std::uint64_t>(c));
           }
+          const std::uint64_t n = std::min<std::uint64_t>(
+              last - k, static_cast<std::uint64_t>(kSimdLanes - lanes.count));
+          for (std::uint64_t i = 0; i < n; ++i, ++lanes.count) {
+            lanes.slot[lanes.count] = slot;
+            lanes.index[lanes.count] = k + i;
+          }
+          k += n;
         }
+        if (slots.count == kSimdLanes || lanes.count == kSimdLanes) flush();
         g = first[c] + last;
         continue;
       }
@@ -218,6 +240,7 @@ class CpuBackend final : public Backend {
       }
       g = first[c] + last;
     }
+    if (batched != nullptr) flush();
   }
 
   /// Per tile: clears its keys (first pass), reduces its bin into them and

@@ -14,6 +14,7 @@
 // deliberately uninitialised (GCC bug 105593, fixed in GCC 13).
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 #endif
 
@@ -23,8 +24,6 @@ namespace pbvr::detail {
 namespace {
 
 #define PBVR_AVX512 __attribute__((target("avx512f")))
-
-constexpr int kLanes = 16;
 
 /// 32x32 -> 64 multiplies of every lane by `m`: the low and high words.
 PBVR_AVX512 inline void mulHiLo(__m512i a, __m512i m, __m512i& hi, __m512i& lo) {
@@ -70,11 +69,28 @@ PBVR_AVX512 inline __m512 unitOpen(__m512i word) {
 }
 
 /// weigh: ((w0 v0 + w1 v1) + w2 v2) + w3 v3.
-PBVR_AVX512 inline __m512 weigh16(const __m512 w[4], const float v[4]) {
-  __m512 sum = _mm512_add_ps(_mm512_mul_ps(w[0], _mm512_set1_ps(v[0])),
-                             _mm512_mul_ps(w[1], _mm512_set1_ps(v[1])));
-  sum = _mm512_add_ps(sum, _mm512_mul_ps(w[2], _mm512_set1_ps(v[2])));
-  return _mm512_add_ps(sum, _mm512_mul_ps(w[3], _mm512_set1_ps(v[3])));
+PBVR_AVX512 inline __m512 weigh16(const __m512 w[4], const __m512 v[4]) {
+  __m512 sum = _mm512_add_ps(_mm512_mul_ps(w[0], v[0]), _mm512_mul_ps(w[1], v[1]));
+  sum = _mm512_add_ps(sum, _mm512_mul_ps(w[2], v[2]));
+  return _mm512_add_ps(sum, _mm512_mul_ps(w[3], v[3]));
+}
+
+/// Each lane's cell's value of a per-slot table.
+PBVR_AVX512 inline void perLane(__m512i slot, const float table[4][kSimdLanes], __m512 out[4]) {
+  for (int corner = 0; corner < 4; ++corner)
+    out[corner] = _mm512_permutexvar_ps(slot, _mm512_load_ps(table[corner]));
+}
+
+/// The low (or high) 32-bit words of 16 64-bit values.
+PBVR_AVX512 inline __m512i words(const std::uint64_t* values, __mmask16 lanes, bool high) {
+  __m512i a = _mm512_maskz_loadu_epi64(static_cast<__mmask8>(lanes), values);
+  __m512i b = _mm512_maskz_loadu_epi64(static_cast<__mmask8>(lanes >> 8), values + 8);
+  if (high) {
+    a = _mm512_srli_epi64(a, 32);
+    b = _mm512_srli_epi64(b, 32);
+  }
+  return _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)),
+                            _mm512_cvtepi64_epi32(b), 1);
 }
 
 /// (dx a0 + dy a1) + dz a2, as projectPoint's dot products.
@@ -94,178 +110,174 @@ PBVR_AVX512 inline __m256i half(__m512i v, int which) {
 }
 
 template <int Density>
-PBVR_AVX512 void sampleChunk(const CellData& cell, const ParticleFrame& frame, std::uint64_t cellId,
-                             std::uint64_t firstIndex, int count, SampledChunk& out) {
+PBVR_AVX512 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes,
+                             const ParticleFrame& frame, LaneResults& out) {
   const ProjectionView& v = frame.projection;
   const TfView& tf = frame.tf;
   const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps();
-  const __m512i c0 = _mm512_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(cellId)));
-  const __m512i c3 = _mm512_set1_epi32(
-      static_cast<int>((static_cast<std::uint32_t>(RandomPurpose::Particle) << 24) ^
-                       static_cast<std::uint32_t>(cellId >> 32)));
-  const std::uint32_t k0 = static_cast<std::uint32_t>(frame.seed);
-  const std::uint32_t k1 = static_cast<std::uint32_t>(frame.seed >> 32);
-  const __m512i laneIndex = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  out.emitted = 0;
-  out.inView = 0;
-
-  for (int base = 0; base < count; base += kLanes) {
-    const __mmask16 valid = count - base >= kLanes
-                                ? static_cast<__mmask16>(0xFFFF)
-                                : static_cast<__mmask16>((1u << (count - base)) - 1u);
+  const __mmask16 valid = static_cast<__mmask16>((1u << lanes.count) - 1u);
+  const __m512i slot = _mm512_maskz_loadu_epi32(valid, lanes.slot);
+  __m512i r[4];
+  {
     // randomWords: counter (cell, index low, index high, purpose ^ cell high).
-    const std::uint64_t index0 = firstIndex + static_cast<std::uint64_t>(base);
-    const __m512i indexLow0 =
-        _mm512_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(index0)));
-    const __m512i indexLow = _mm512_add_epi32(indexLow0, laneIndex);
-    const __mmask16 carry = _mm512_cmplt_epu32_mask(indexLow, indexLow0);
-    const __m512i indexHigh0 =
-        _mm512_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(index0 >> 32)));
-    const __m512i indexHigh =
-        _mm512_mask_add_epi32(indexHigh0, carry, indexHigh0, _mm512_set1_epi32(1));
-    __m512i r[4];
-    philox16(c0, indexLow, indexHigh, c3, k0, k1, r);
+    const __mmask16 allSlots = static_cast<__mmask16>((1u << cells.count) - 1u);
+    const __m512i c0 = _mm512_permutexvar_epi32(slot, words(cells.cellId, allSlots, false));
+    const __m512i c3 = _mm512_xor_si512(
+        _mm512_permutexvar_epi32(slot, words(cells.cellId, allSlots, true)),
+        _mm512_set1_epi32(
+            static_cast<int>(static_cast<std::uint32_t>(RandomPurpose::Particle) << 24)));
+    philox16(c0, words(lanes.index, valid, false), words(lanes.index, valid, true), c3,
+             static_cast<std::uint32_t>(frame.seed), static_cast<std::uint32_t>(frame.seed >> 32),
+             r);
+  }
+  // glassnerFold.
+  __m512 s = unitOpen(r[0]), t = unitOpen(r[1]), u = unitOpen(r[2]);
+  const __mmask16 foldPrism = _mm512_cmp_ps_mask(_mm512_add_ps(s, t), one, _CMP_GT_OQ);
+  s = _mm512_mask_sub_ps(s, foldPrism, one, s);
+  t = _mm512_mask_sub_ps(t, foldPrism, one, t);
+  const __mmask16 foldA = _mm512_cmp_ps_mask(_mm512_add_ps(t, u), one, _CMP_GT_OQ);
+  const __m512 stu = _mm512_add_ps(_mm512_add_ps(s, t), u);
+  const __mmask16 foldB = _mm512_kandn(foldA, _mm512_cmp_ps_mask(stu, one, _CMP_GT_OQ));
+  const __m512 s2 = _mm512_mask_sub_ps(s, foldB, _mm512_sub_ps(one, t), u);
+  const __m512 t2 = _mm512_mask_sub_ps(t, foldA, one, u);
+  __m512 u2 = _mm512_mask_sub_ps(u, foldB, stu, one);
+  u2 = _mm512_mask_sub_ps(u2, foldA, _mm512_sub_ps(one, s), t);
+  const __m512 w[4] = {_mm512_sub_ps(_mm512_sub_ps(_mm512_sub_ps(one, s2), t2), u2), s2, t2, u2};
+  __m512 corner[4];
+  perLane(slot, cells.scalar, corner);
+  const __m512 scalar = weigh16(w, corner);
 
-    // glassnerFold.
-    __m512 s = unitOpen(r[0]), t = unitOpen(r[1]), u = unitOpen(r[2]);
-    const __mmask16 foldPrism = _mm512_cmp_ps_mask(_mm512_add_ps(s, t), one, _CMP_GT_OQ);
-    s = _mm512_mask_sub_ps(s, foldPrism, one, s);
-    t = _mm512_mask_sub_ps(t, foldPrism, one, t);
-    const __mmask16 foldA = _mm512_cmp_ps_mask(_mm512_add_ps(t, u), one, _CMP_GT_OQ);
-    const __m512 stu = _mm512_add_ps(_mm512_add_ps(s, t), u);
-    const __mmask16 foldB = _mm512_kandn(foldA, _mm512_cmp_ps_mask(stu, one, _CMP_GT_OQ));
-    const __m512 s2 = _mm512_mask_sub_ps(s, foldB, _mm512_sub_ps(one, t), u);
-    const __m512 t2 = _mm512_mask_sub_ps(t, foldA, one, u);
-    __m512 u2 = _mm512_mask_sub_ps(u, foldB, stu, one);
-    u2 = _mm512_mask_sub_ps(u2, foldA, _mm512_sub_ps(one, s), t);
-    const __m512 w[4] = {_mm512_sub_ps(_mm512_sub_ps(_mm512_sub_ps(one, s2), t2), u2), s2, t2, u2};
-    const __m512 scalar = weigh16(w, cell.scalar);
+  // lookupTf(...).a.
+  const float last = static_cast<float>(tf.size - 1);
+  __m512 x =
+      _mm512_mul_ps(_mm512_sub_ps(scalar, _mm512_set1_ps(tf.rangeMin)), _mm512_set1_ps(tf.scale));
+  x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(x, zero, _CMP_GT_OQ), zero, x);
+  x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(x, _mm512_set1_ps(last), _CMP_LT_OQ),
+                           _mm512_set1_ps(last), x);
+  const __m512i entry = _mm512_min_epi32(_mm512_cvttps_epi32(x), _mm512_set1_epi32(tf.size - 2));
+  const __m512 fraction = _mm512_sub_ps(x, _mm512_cvtepi32_ps(entry));
+  const __m512i alphaSlot = _mm512_add_epi32(_mm512_slli_epi32(entry, 2), _mm512_set1_epi32(3));
+  const float* table = &tf.table[0].r;
+  const __m512 alphaA = _mm512_i32gather_ps(alphaSlot, table, 4);
+  const __m512 alphaB =
+      _mm512_i32gather_ps(_mm512_add_epi32(alphaSlot, _mm512_set1_epi32(4)), table, 4);
+  const __m512 alpha =
+      _mm512_add_ps(alphaA, _mm512_mul_ps(fraction, _mm512_sub_ps(alphaB, alphaA)));
 
-    // lookupTf(...).a.
-    const float last = static_cast<float>(tf.size - 1);
-    __m512 x =
-        _mm512_mul_ps(_mm512_sub_ps(scalar, _mm512_set1_ps(tf.rangeMin)), _mm512_set1_ps(tf.scale));
-    x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(x, zero, _CMP_GT_OQ), zero, x);
-    x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(x, _mm512_set1_ps(last), _CMP_LT_OQ),
-                             _mm512_set1_ps(last), x);
-    const __m512i entry = _mm512_min_epi32(_mm512_cvttps_epi32(x), _mm512_set1_epi32(tf.size - 2));
-    const __m512 fraction = _mm512_sub_ps(x, _mm512_cvtepi32_ps(entry));
-    const __m512i alphaSlot = _mm512_add_epi32(_mm512_slli_epi32(entry, 2), _mm512_set1_epi32(3));
-    const float* table = &tf.table[0].r;
-    const __m512 alphaA = _mm512_i32gather_ps(alphaSlot, table, 4);
-    const __m512 alphaB =
-        _mm512_i32gather_ps(_mm512_add_epi32(alphaSlot, _mm512_set1_epi32(4)), table, 4);
-    const __m512 alpha =
-        _mm512_add_ps(alphaA, _mm512_mul_ps(fraction, _mm512_sub_ps(alphaB, alphaA)));
+  const __m512 uTest = unitOpen(r[3]);
+  perLane(slot, cells.x, corner);
+  const __m512 px = weigh16(w, corner);
+  perLane(slot, cells.y, corner);
+  const __m512 py = weigh16(w, corner);
+  perLane(slot, cells.z, corner);
+  const __m512 pz = weigh16(w, corner);
 
-    const __m512 uTest = unitOpen(r[3]);
-    const __m512 px = weigh16(w, cell.x), py = weigh16(w, cell.y), pz = weigh16(w, cell.z);
+  // projectPoint.
+  const __m512 dx = _mm512_sub_ps(px, _mm512_set1_ps(v.eye[0]));
+  const __m512 dy = _mm512_sub_ps(py, _mm512_set1_ps(v.eye[1]));
+  const __m512 dz = _mm512_sub_ps(pz, _mm512_set1_ps(v.eye[2]));
+  const __m512 depth = dot16(dx, dy, dz, v.forward);
+  __mmask16 inView = _mm512_kand(_mm512_cmp_ps_mask(depth, _mm512_set1_ps(v.nearPlane), _CMP_GE_OQ),
+                                 _mm512_cmp_ps_mask(depth, _mm512_set1_ps(v.farPlane), _CMP_LE_OQ));
+  const __m512 xe = dot16(dx, dy, dz, v.right), ye = dot16(dx, dy, dz, v.up);
+  const __m512 scale =
+      v.orthographic ? _mm512_set1_ps(v.focal) : _mm512_div_ps(_mm512_set1_ps(v.focal), depth);
+  const __m512 sx = _mm512_add_ps(_mm512_set1_ps(v.centerX), _mm512_mul_ps(xe, scale));
+  const __m512 sy = _mm512_sub_ps(_mm512_set1_ps(v.centerY), _mm512_mul_ps(ye, scale));
+  inView = _mm512_kand(inView, _mm512_cmp_ps_mask(sx, zero, _CMP_GE_OQ));
+  inView = _mm512_kand(inView, _mm512_cmp_ps_mask(sy, zero, _CMP_GE_OQ));
+  inView = _mm512_kand(
+      inView, _mm512_cmp_ps_mask(sx, _mm512_set1_ps(static_cast<float>(v.widthSub)), _CMP_LT_OQ));
+  inView = _mm512_kand(
+      inView, _mm512_cmp_ps_mask(sy, _mm512_set1_ps(static_cast<float>(v.heightSub)), _CMP_LT_OQ));
+  const __m512i ix = _mm512_cvttps_epi32(sx), iy = _mm512_cvttps_epi32(sy);
+  inView = _mm512_kand(inView, _mm512_cmplt_epi32_mask(ix, _mm512_set1_epi32(v.widthSub)));
+  inView = _mm512_kand(inView, _mm512_cmplt_epi32_mask(iy, _mm512_set1_epi32(v.heightSub)));
 
-    // projectPoint.
-    const __m512 dx = _mm512_sub_ps(px, _mm512_set1_ps(v.eye[0]));
-    const __m512 dy = _mm512_sub_ps(py, _mm512_set1_ps(v.eye[1]));
-    const __m512 dz = _mm512_sub_ps(pz, _mm512_set1_ps(v.eye[2]));
-    const __m512 depth = dot16(dx, dy, dz, v.forward);
-    __mmask16 inView =
-        _mm512_kand(_mm512_cmp_ps_mask(depth, _mm512_set1_ps(v.nearPlane), _CMP_GE_OQ),
-                    _mm512_cmp_ps_mask(depth, _mm512_set1_ps(v.farPlane), _CMP_LE_OQ));
-    const __m512 xe = dot16(dx, dy, dz, v.right), ye = dot16(dx, dy, dz, v.up);
-    const __m512 scale =
-        v.orthographic ? _mm512_set1_ps(v.focal) : _mm512_div_ps(_mm512_set1_ps(v.focal), depth);
-    const __m512 sx = _mm512_add_ps(_mm512_set1_ps(v.centerX), _mm512_mul_ps(xe, scale));
-    const __m512 sy = _mm512_sub_ps(_mm512_set1_ps(v.centerY), _mm512_mul_ps(ye, scale));
-    inView = _mm512_kand(inView, _mm512_cmp_ps_mask(sx, zero, _CMP_GE_OQ));
-    inView = _mm512_kand(inView, _mm512_cmp_ps_mask(sy, zero, _CMP_GE_OQ));
-    inView = _mm512_kand(
-        inView, _mm512_cmp_ps_mask(sx, _mm512_set1_ps(static_cast<float>(v.widthSub)), _CMP_LT_OQ));
-    inView = _mm512_kand(
-        inView,
-        _mm512_cmp_ps_mask(sy, _mm512_set1_ps(static_cast<float>(v.heightSub)), _CMP_LT_OQ));
-    const __m512i ix = _mm512_cvttps_epi32(sx), iy = _mm512_cvttps_epi32(sy);
-    inView = _mm512_kand(inView, _mm512_cmplt_epi32_mask(ix, _mm512_set1_epi32(v.widthSub)));
-    inView = _mm512_kand(inView, _mm512_cmplt_epi32_mask(iy, _mm512_set1_epi32(v.heightSub)));
-
-    __mmask16 emitted;
-    if constexpr (Density == kOpacityDensity) {
-      // Projected first; then keepCandidate in double, 8 lanes at a time.
-      inView = _mm512_kand(inView, valid);
-      const __m512 distance = _mm512_sqrt_ps(_mm512_add_ps(
-          _mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz)));
-      __m512 clamped =
-          _mm512_mask_blend_ps(_mm512_cmp_ps_mask(alpha, zero, _CMP_GT_OQ), zero, alpha);
-      clamped = _mm512_mask_blend_ps(
-          _mm512_cmp_ps_mask(alpha, _mm512_set1_ps(kMaxCorrectOpacity), _CMP_LT_OQ),
-          _mm512_set1_ps(kMaxCorrectOpacity), clamped);
-      const __m512d bound = _mm512_set1_pd(cell.bound), oneD = _mm512_set1_pd(1.0);
-      unsigned keep = 0;
-      for (int h = 0; h < 2; ++h) {
-        const __mmask8 laneMask = static_cast<__mmask8>(inView >> (8 * h));
-        if (laneMask == 0) continue;
-        const __m512d z = _mm512_cvtps_pd(half(depth, h));
-        const __m512d weight = v.orthographic
-                                   ? oneD
-                                   : _mm512_div_pd(_mm512_cvtps_pd(half(distance, h)),
-                                                   _mm512_mul_pd(_mm512_mul_pd(z, z), z));
-        const __m512d threshold = _mm512_mul_pd(_mm512_cvtps_pd(half(uTest, h)), bound);
-        const __m512d a = _mm512_cvtps_pd(half(clamped, h));
-        const __m512d aw = _mm512_mul_pd(a, weight);
-        const __mmask8 accept = _mm512_mask_cmp_pd_mask(laneMask, threshold, aw, _CMP_LT_OQ);
-        const __mmask8 reject = _mm512_mask_cmp_pd_mask(
-            laneMask, _mm512_mul_pd(threshold, _mm512_sub_pd(oneD, a)), aw, _CMP_GE_OQ);
-        unsigned halfKeep = accept;
-        unsigned undecided = laneMask & ~(accept | reject) & 0xFFu;
-        if (undecided != 0) {  // the squeeze did not decide: the logarithm, per lane
-          alignas(64) double thresholds[8], weights[8];
-          alignas(32) float alphas[8];
-          _mm512_store_pd(thresholds, threshold);
-          _mm512_store_pd(weights, weight);
-          _mm256_store_ps(alphas, half(alpha, h));
-          for (; undecided != 0; undecided &= undecided - 1) {
-            const int lane = __builtin_ctz(undecided);
-            if (thresholds[lane] < unitExtinction(alphas[lane]) * weights[lane])
-              halfKeep |= 1u << lane;
-          }
-        }
-        keep |= halfKeep << (8 * h);
-      }
-      emitted = static_cast<__mmask16>(keep);
-      inView = emitted;
-    } else {
-      // u * a < alpha, then the projection.
-      emitted = _mm512_kand(
-          valid,
-          _mm512_cmp_ps_mask(_mm512_mul_ps(uTest, _mm512_set1_ps(static_cast<float>(cell.bound))),
-                             alpha, _CMP_LT_OQ));
-      inView = _mm512_kand(inView, emitted);
-    }
-    out.emitted |= static_cast<std::uint64_t>(emitted) << base;
-    out.inView |= static_cast<std::uint64_t>(inView) << base;
-    if (inView == 0) continue;
-
-    // makeKey(depth, floatBits(scalar)) and y * widthSub + x, 8 lanes at a time.
-    const __m512i depthBits = _mm512_castps_si512(depth);
-    const __m512i payload = _mm512_castps_si512(scalar);
-    const __m512i width = _mm512_set1_epi64(v.widthSub);
+  __mmask16 emitted;
+  if constexpr (Density == kOpacityDensity) {
+    // Projected first; then keepCandidate in double, 8 lanes at a time.
+    inView = _mm512_kand(inView, valid);
+    const __m512 distance = _mm512_sqrt_ps(_mm512_add_ps(
+        _mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz)));
+    __m512 clamped = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(alpha, zero, _CMP_GT_OQ), zero, alpha);
+    clamped = _mm512_mask_blend_ps(
+        _mm512_cmp_ps_mask(alpha, _mm512_set1_ps(kMaxCorrectOpacity), _CMP_LT_OQ),
+        _mm512_set1_ps(kMaxCorrectOpacity), clamped);
+    const __m512d boundLow = _mm512_load_pd(cells.bound),
+                  boundHigh = _mm512_load_pd(cells.bound + 8);
+    const __m512d oneD = _mm512_set1_pd(1.0);
+    unsigned keep = 0;
     for (int h = 0; h < 2; ++h) {
-      const __m512i key =
-          _mm512_or_si512(_mm512_slli_epi64(_mm512_cvtepu32_epi64(half(depthBits, h)), 32),
-                          _mm512_cvtepu32_epi64(half(payload, h)));
-      const __m512i subpixel =
-          _mm512_add_epi64(_mm512_mul_epu32(_mm512_cvtepu32_epi64(half(iy, h)), width),
-                           _mm512_cvtepu32_epi64(half(ix, h)));
-      _mm512_storeu_si512(out.key + base + 8 * h, key);
-      _mm512_storeu_si512(out.subpixel + base + 8 * h, subpixel);
+      const __mmask8 laneMask = static_cast<__mmask8>(inView >> (8 * h));
+      if (laneMask == 0) continue;
+      const __m512d z = _mm512_cvtps_pd(half(depth, h));
+      const __m512d weight = v.orthographic ? oneD
+                                            : _mm512_div_pd(_mm512_cvtps_pd(half(distance, h)),
+                                                            _mm512_mul_pd(_mm512_mul_pd(z, z), z));
+      const __m512d bound =
+          _mm512_permutex2var_pd(boundLow, _mm512_cvtepi32_epi64(half(slot, h)), boundHigh);
+      const __m512d threshold = _mm512_mul_pd(_mm512_cvtps_pd(half(uTest, h)), bound);
+      const __m512d a = _mm512_cvtps_pd(half(clamped, h));
+      const __m512d aw = _mm512_mul_pd(a, weight);
+      const __mmask8 accept = _mm512_mask_cmp_pd_mask(laneMask, threshold, aw, _CMP_LT_OQ);
+      const __mmask8 reject = _mm512_mask_cmp_pd_mask(
+          laneMask, _mm512_mul_pd(threshold, _mm512_sub_pd(oneD, a)), aw, _CMP_GE_OQ);
+      unsigned halfKeep = accept;
+      unsigned undecided = laneMask & ~(accept | reject) & 0xFFu;
+      if (undecided != 0) {  // the squeeze did not decide: the logarithm, per lane
+        alignas(64) double thresholds[8], weights[8];
+        alignas(32) float alphas[8];
+        _mm512_store_pd(thresholds, threshold);
+        _mm512_store_pd(weights, weight);
+        _mm256_store_ps(alphas, half(alpha, h));
+        for (; undecided != 0; undecided &= undecided - 1) {
+          const int lane = __builtin_ctz(undecided);
+          if (thresholds[lane] < unitExtinction(alphas[lane]) * weights[lane])
+            halfKeep |= 1u << lane;
+        }
+      }
+      keep |= halfKeep << (8 * h);
     }
+    emitted = static_cast<__mmask16>(keep);
+    inView = emitted;
+  } else {
+    // u * a < alpha, then the projection; a = float(bound) as cvtpd_ps rounds it.
+    const __m512 boundTable = _mm512_castpd_ps(_mm512_insertf64x4(
+        _mm512_castps_pd(_mm512_castps256_ps512(_mm512_cvtpd_ps(_mm512_load_pd(cells.bound)))),
+        _mm256_castps_pd(_mm512_cvtpd_ps(_mm512_load_pd(cells.bound + 8))), 1));
+    const __m512 bound = _mm512_permutexvar_ps(slot, boundTable);
+    emitted =
+        _mm512_kand(valid, _mm512_cmp_ps_mask(_mm512_mul_ps(uTest, bound), alpha, _CMP_LT_OQ));
+    inView = _mm512_kand(inView, emitted);
+  }
+  out.emitted = emitted;
+  out.inView = inView;
+  if (inView == 0) return;
+
+  // makeKey(depth, floatBits(scalar)) and y * widthSub + x, 8 lanes at a time.
+  const __m512i depthBits = _mm512_castps_si512(depth);
+  const __m512i payload = _mm512_castps_si512(scalar);
+  const __m512i width = _mm512_set1_epi64(v.widthSub);
+  for (int h = 0; h < 2; ++h) {
+    const __m512i key =
+        _mm512_or_si512(_mm512_slli_epi64(_mm512_cvtepu32_epi64(half(depthBits, h)), 32),
+                        _mm512_cvtepu32_epi64(half(payload, h)));
+    const __m512i subpixel =
+        _mm512_add_epi64(_mm512_mul_epu32(_mm512_cvtepu32_epi64(half(iy, h)), width),
+                         _mm512_cvtepu32_epi64(half(ix, h)));
+    _mm512_store_si512(out.key + 8 * h, key);
+    _mm512_store_si512(out.subpixel + 8 * h, subpixel);
   }
 }
 
 }  // namespace
 #endif
 
-ChunkSampler simdChunkSampler(int classification, int density) {
+BatchSampler simdBatchSampler(int classification, int density) {
 #if defined(PBVR_SIMD_X86)
   if (classification == kPre || !__builtin_cpu_supports("avx512f")) return nullptr;
-  return density == kOpacityDensity ? &sampleChunk<kOpacityDensity> : &sampleChunk<kPaperDensity>;
+  return density == kOpacityDensity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
 #else
   (void)classification;
   (void)density;

@@ -11,7 +11,8 @@
 // The file is compiled with -ffp-contract=off: a fused multiply-add would
 // round differently from the scalar code and from the CUDA backend.
 //
-// Covers post- and pixel-classification (they sample alike) in both density
+// A batch may mix the candidates of up to 16 cells (CellSlots). Covers
+// post- and pixel-classification (they sample alike) in both density
 // models; pre-classification stays on the scalar path.
 #pragma once
 
@@ -21,27 +22,57 @@
 
 namespace pbvr::detail {
 
-/// Candidates per call of a ChunkSampler at most.
-inline constexpr int kSimdChunk = 64;
+/// Candidates per batch: one AVX-512 register of 32-bit lanes.
+inline constexpr int kSimdLanes = 16;
 
-/// The results of up to kSimdChunk consecutive candidates of one cell; bit i
-/// of a mask is candidate `firstIndex + i`.
-struct SampledChunk {
-  std::uint64_t emitted;               // passed the opacity test
-  std::uint64_t inView;                // emitted and inside the view
-  std::uint64_t subpixel[kSimdChunk];  // where inView
-  std::uint64_t key[kSimdChunk];       // where inView
+/// The corners of up to kSimdLanes cells, one slot each and transposed
+/// (x[corner][slot]), so that a batch can mix the candidates of several cells:
+/// most cells have fewer than 16.
+struct alignas(64) CellSlots {
+  float x[4][kSimdLanes], y[4][kSimdLanes], z[4][kSimdLanes], scalar[4][kSimdLanes];
+  double bound[kSimdLanes];          // CellData::bound
+  std::uint64_t cellId[kSimdLanes];  // global cell id
+  int count = 0;                     // slots in use
+
+  /// Stores `cell` in the next slot and returns that slot.
+  int add(const CellData& cell, std::uint64_t id) {
+    const int slot = count++;
+    for (int corner = 0; corner < 4; ++corner) {
+      x[corner][slot] = cell.x[corner];
+      y[corner][slot] = cell.y[corner];
+      z[corner][slot] = cell.z[corner];
+      scalar[corner][slot] = cell.scalar[corner];
+    }
+    bound[slot] = cell.bound;
+    cellId[slot] = id;
+    return slot;
+  }
 };
 
-/// Samples candidates [firstIndex, firstIndex + count) of cell `cellId`,
-/// 1 <= count <= kSimdChunk, as sampleParticle would.
-using ChunkSampler = void (*)(const CellData& cell, const ParticleFrame& frame,
-                              std::uint64_t cellId, std::uint64_t firstIndex, int count,
-                              SampledChunk& out);
+/// Which candidate each lane draws: candidate `index[lane]` of the cell in
+/// slot `slot[lane]`. Lanes [count, kSimdLanes) are ignored.
+struct alignas(64) CandidateLanes {
+  std::int32_t slot[kSimdLanes];
+  std::uint64_t index[kSimdLanes];
+  int count = 0;
+};
+
+/// Per lane, what sampleParticle returns; bit `lane` of the masks.
+struct alignas(64) LaneResults {
+  std::uint64_t subpixel[kSimdLanes];  // where inView
+  std::uint64_t key[kSimdLanes];       // where inView
+  std::uint32_t emitted;               // passed the opacity test
+  std::uint32_t inView;                // emitted and inside the view
+};
+
+/// Samples the candidates of `lanes` (1 <= lanes.count <= kSimdLanes) as
+/// sampleParticle(cell of the slot, frame, its cell id, index) would.
+using BatchSampler = void (*)(const CellSlots& cells, const CandidateLanes& lanes,
+                              const ParticleFrame& frame, LaneResults& out);
 
 /// The batched sampler for a mode on this CPU, or null where there is none
 /// (the CPU lacks AVX-512, the build is not for x86-64, or the mode is
 /// pre-classification): then use sampleParticle.
-ChunkSampler simdChunkSampler(int classification, int density);
+BatchSampler simdBatchSampler(int classification, int density);
 
 }  // namespace pbvr::detail
