@@ -1,19 +1,18 @@
 // pbvr: the CPU backend's batched candidate sampling (AVX-512).
 //
 // sampleParticle (core/particle.hpp) draws one candidate at a time; on the CPU
-// most of a frame goes there. The batched sampler runs 16 candidates of one
-// cell per step with the same operations in the same order (Philox by 32x32
-// multiplies, Glassner's fold as selects, interpolation with separate
-// multiplies and adds, the TF lookup as a gather, the opacity test in double
-// where the scalar code uses double), so every candidate's result is
-// bit-identical to sampleParticle's; the rare candidates that need the
+// most of a frame goes there. The batched sampler runs 16 candidates per step
+// (of one cell or of up to 16, see CellSlots) with the same operations in the same order (Philox by
+// 32x32 multiplies, Glassner's fold as selects, interpolation with separate multiplies and adds,
+// the TF lookup as a gather, the opacity test in double where the scalar code uses double), so
+// every candidate's result is bit-identical to sampleParticle's; the rare candidates that need the
 // logarithm of the opacity-correct test are finished by the scalar code.
 // The file is compiled with -ffp-contract=off: a fused multiply-add would
 // round differently from the scalar code and from the CUDA backend.
 //
-// A batch may mix the candidates of up to 16 cells (CellSlots). Covers
-// post- and pixel-classification (they sample alike) in both density
-// models; pre-classification stays on the scalar path.
+// Covers post- and pixel-classification (they sample alike) in both density
+// models; pre-classification stays on the scalar path. Chosen at run time:
+// the library still runs on any x86-64 CPU, and builds elsewhere.
 #pragma once
 
 #include <cstdint>
