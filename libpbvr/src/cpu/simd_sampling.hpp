@@ -1,0 +1,77 @@
+// pbvr: the CPU backend's batched candidate sampling (AVX-512).
+//
+// sampleParticle (core/particle.hpp) draws one candidate at a time; on the CPU
+// most of a frame goes there. The batched sampler runs 16 candidates per step
+// (of one cell or of up to 16, see CellSlots) with the same operations in the same order (Philox by
+// 32x32 multiplies, Glassner's fold as selects, interpolation with separate multiplies and adds,
+// the TF lookup as a gather, the opacity test in double where the scalar code uses double), so
+// every candidate's result is bit-identical to sampleParticle's; the rare candidates that need the
+// logarithm of the opacity-correct test are finished by the scalar code.
+// The file is compiled with -ffp-contract=off: a fused multiply-add would
+// round differently from the scalar code and from the CUDA backend.
+//
+// Covers post- and pixel-classification (they sample alike) in both density
+// models; pre-classification stays on the scalar path. Chosen at run time:
+// the library still runs on any x86-64 CPU, and builds elsewhere.
+#pragma once
+
+#include <cstdint>
+
+#include "core/particle.hpp"
+
+namespace pbvr::detail {
+
+/// Candidates per batch: one AVX-512 register of 32-bit lanes.
+inline constexpr int kSimdLanes = 16;
+
+/// The corners of up to kSimdLanes cells, one slot each and transposed
+/// (x[corner][slot]), so that a batch can mix the candidates of several cells:
+/// most cells have fewer than 16.
+struct alignas(64) CellSlots {
+  float x[4][kSimdLanes], y[4][kSimdLanes], z[4][kSimdLanes], scalar[4][kSimdLanes];
+  double bound[kSimdLanes];          // CellData::bound
+  std::uint64_t cellId[kSimdLanes];  // global cell id
+  int count = 0;                     // slots in use
+
+  /// Stores `cell` in the next slot and returns that slot.
+  int add(const CellData& cell, std::uint64_t id) {
+    const int slot = count++;
+    for (int corner = 0; corner < 4; ++corner) {
+      x[corner][slot] = cell.x[corner];
+      y[corner][slot] = cell.y[corner];
+      z[corner][slot] = cell.z[corner];
+      scalar[corner][slot] = cell.scalar[corner];
+    }
+    bound[slot] = cell.bound;
+    cellId[slot] = id;
+    return slot;
+  }
+};
+
+/// Which candidate each lane draws: candidate `index[lane]` of the cell in
+/// slot `slot[lane]`. Lanes [count, kSimdLanes) are ignored.
+struct alignas(64) CandidateLanes {
+  std::int32_t slot[kSimdLanes];
+  std::uint64_t index[kSimdLanes];
+  int count = 0;
+};
+
+/// Per lane, what sampleParticle returns; bit `lane` of the masks.
+struct alignas(64) LaneResults {
+  std::uint64_t subpixel[kSimdLanes];  // where inView
+  std::uint64_t key[kSimdLanes];       // where inView
+  std::uint32_t emitted;               // passed the opacity test
+  std::uint32_t inView;                // emitted and inside the view
+};
+
+/// Samples the candidates of `lanes` (1 <= lanes.count <= kSimdLanes) as
+/// sampleParticle(cell of the slot, frame, its cell id, index) would.
+using BatchSampler = void (*)(const CellSlots& cells, const CandidateLanes& lanes,
+                              const ParticleFrame& frame, LaneResults& out);
+
+/// The batched sampler for a mode on this CPU, or null where there is none
+/// (the CPU lacks AVX-512, the build is not for x86-64, or the mode is
+/// pre-classification): then use sampleParticle.
+BatchSampler simdBatchSampler(int classification, int density);
+
+}  // namespace pbvr::detail
