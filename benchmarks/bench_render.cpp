@@ -133,7 +133,8 @@ struct FrameTotals {
     }
   }
 
-  void report(benchmark::State& state) const {
+  /// `budget`: p_max, the candidates the seed's rejection sampling would draw.
+  void report(benchmark::State& state, double budget) const {
     if (frames == 0) return;
     const double frameCount = static_cast<double>(frames);
     const double seconds = totalMs / 1000.0;
@@ -150,6 +151,9 @@ struct FrameTotals {
       if (stage == "generate" && ms > 0.0) {
         state.counters["generate_candidates_per_s"] = (generated - culled) / (ms / 1000.0);
         state.counters["generate_projected_per_s"] = projected / (ms / 1000.0);
+        // Thinning draws only the candidates the TF can keep; the seed would
+        // draw p_max of them and reject the rest.
+        state.counters["generate_budget_per_s"] = budget * frameCount / (ms / 1000.0);
       }
     for (const auto& [stage, ms] : stageMs) state.counters[counterName(stage)] = ms / frameCount;
     state.counters["total_ms"] = totalMs / frameCount;
@@ -204,7 +208,7 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
       totals.add(frame.stats);
     }
     state.SetLabel(frame.stats.device);
-    totals.report(state);
+    totals.report(state, static_cast<double>(settings.particleBudget));
   } catch (const std::exception& error) {
     state.SkipWithError(error.what());
   }
