@@ -103,7 +103,7 @@ class CpuBackend final : public Backend {
         std::max(workerCount(threads, static_cast<std::int64_t>(perPass), kGenerateGrain), 1);
     const TileLayout layout =
         planTiles(plan.projection.widthSub, plan.projection.heightSub, plan.level, writers);
-    reserveBuffers(layout, writers, perPass, frame.image);
+    reserveBuffers(layout, writers, threads, passes, perPass, frame.image);
 
     const SceneView view{scene.px().data(),   scene.py().data(),     scene.pz().data(),
                          scene.tets().data(), scene.scalar().data(), vertexColor_.data(),
@@ -244,18 +244,26 @@ class CpuBackend final : public Backend {
   }
 
   /// Per tile: clears its keys (first pass), reduces its bin into them and
-  /// superimposes its pixel rows (last pass).
+  /// superimposes its pixel rows (last pass). A single-pass frame keeps each
+  /// tile's keys in its worker's scratch tile, which stays in L2, and never
+  /// touches the full-frame buffer; several passes accumulate their minima in
+  /// the full-frame buffer. A tile holds whole pixel rows (rowsPerTile is a
+  /// multiple of l), so superimposing tile-local rows from the tile's keys
+  /// reads the same keys as from the full frame.
   void resolve(const FramePlan& plan, const TileLayout& layout, const SuperimposeView& superimpose,
                int threads, bool firstPass, bool lastPass, std::vector<Rgba>& target) {
-    std::uint64_t* keys = keys_.data();
+    const bool scratch = firstPass && lastPass;
     const std::uint64_t pixelRowsPerTile =
         layout.rowsPerTile / static_cast<std::uint64_t>(plan.level);
-    parallelFor(
+    parallelForWorkers(
         threads, static_cast<std::int64_t>(layout.tileCount), 1,
-        [&](std::int64_t begin, std::int64_t end) {
+        [&](int worker, std::int64_t begin, std::int64_t end) {
           for (std::int64_t tile = begin; tile < end; ++tile) {
             const std::uint64_t offset = static_cast<std::uint64_t>(tile) * layout.subpixelsPerTile;
-            std::uint64_t* tileKeys = keys + offset;
+            std::uint64_t* tileKeys =
+                scratch
+                    ? scratch_.data() + static_cast<std::uint64_t>(worker) * layout.subpixelsPerTile
+                    : keys_.data() + offset;
             if (firstPass)
               std::fill(tileKeys,
                         tileKeys + std::min(layout.subpixelsPerTile, layout.subpixels - offset),
@@ -268,16 +276,25 @@ class CpuBackend final : public Backend {
             for (std::uint64_t y = rowBegin; y < rowEnd; ++y)
               for (int x = 0; x < plan.width; ++x)
                 target[y * static_cast<std::uint64_t>(plan.width) + static_cast<std::uint64_t>(x)] =
-                    superimposePixel(keys, superimpose, x, static_cast<int>(y));
+                    superimposePixel(tileKeys, superimpose, x, static_cast<int>(y - rowBegin));
           }
         });
   }
 
-  /// The subpixel keys and the tile bins, after checking that they fit the
-  /// machine: with overcommit, an allocation far beyond physical memory can
-  /// succeed and the process be killed while it is first written.
-  void reserveBuffers(const TileLayout& layout, int writers, std::uint64_t perPass,
-                      const Image& image) {
+  /// The subpixel keys (a scratch tile per resolving worker for a
+  /// single-pass frame, else the full-frame buffer) and the tile bins, after
+  /// checking that they fit the machine: with overcommit, an allocation far
+  /// beyond physical memory can succeed and the process be killed while it is
+  /// first written.
+  void reserveBuffers(const TileLayout& layout, int writers, int threads, std::uint64_t passes,
+                      std::uint64_t perPass, const Image& image) {
+    const std::uint64_t scratchKeys =
+        static_cast<std::uint64_t>(
+            std::max(workerCount(threads, static_cast<std::int64_t>(layout.tileCount), 1), 1)) *
+        layout.subpixelsPerTile;
+    // Checked against the full-frame buffer whatever the pass count, as
+    // before: a frame that needs it for two passes should not depend on the
+    // pass split to be accepted.
     const std::uint64_t keyBytes = layout.subpixels * sizeof(std::uint64_t);
     const std::uint64_t binBytes = TileBins::bytesFor(layout, writers, perPass);
     const std::uint64_t imageBytes = image.pixels.size() * sizeof(Rgba);
@@ -288,7 +305,10 @@ class CpuBackend final : public Backend {
                              " MiB) need more than the machine's " +
                              std::to_string(physical >> 20) +
                              " MiB of host memory; lower the image size or the subpixel level");
-    keys_.reserve(layout.subpixels, "the subpixel buffer");
+    if (passes > 1)
+      keys_.reserve(layout.subpixels, "the subpixel buffer");
+    else
+      scratch_.reserve(scratchKeys, "the subpixel buffer");
   }
 
   /// Bounds, counts and their prefix sum, each kept while its inputs stay.
@@ -330,7 +350,8 @@ class CpuBackend final : public Backend {
   CellBounds bounds_;
   BudgetCache cache_;
   std::vector<Rgba> vertexColor_;
-  HostBuffer<std::uint64_t> keys_;
+  HostBuffer<std::uint64_t> keys_;     // full frame, for multi-pass frames
+  HostBuffer<std::uint64_t> scratch_;  // a tile per resolving worker, for single-pass frames
   TileBins bins_;
   std::vector<Rgba> unfiltered_;
 };
