@@ -8,6 +8,8 @@
 //    integral for the TF with its unit distance: the image a user wants);
 //  * `own_rmse` etc. against the reference of the configuration's own density
 //    model (for paper mode, its extinction depends on p_max / l^2).
+//  * opacity mode also with the 3x3 Gaussian ("opacity+gaussian"): blurred,
+//    but with far less noise per frame.
 // References take minutes on a CPU, so they are cached as .pfm files in the
 // cache folder and reused (the GPU machine gets them carried along).
 #include <algorithm>
@@ -249,6 +251,10 @@ void run(const Options& o) {
     settings.subpixelLevel = level;
     settings.particleBudget = 1ull << 36;
     const double wanted = sweepFrames(settings, "opacity", 0, truth);
+    // The 3x3 Gaussian trades a little blur for much less noise per frame.
+    RenderSettings smoothed = settings;
+    smoothed.gaussian = true;
+    sweepFrames(smoothed, "opacity+gaussian", 0, truth);
     for (const double fraction : {0.5, 0.125}) {
       settings.particleBudget = static_cast<std::uint64_t>(wanted * fraction);
       sweepFrames(settings, "opacity", settings.particleBudget, truth);

@@ -28,7 +28,8 @@ def limits_from(path):
 def main():
     bench = json.load(open(sys.argv[1]))
     limits, _ = limits_from(sys.argv[2]) if len(sys.argv) > 2 else ({}, None)
-    stages = ["budget", "scan", "clear", "generate", "superimpose", "download", "host_copy"]
+    stages = ["budget", "scan", "clear", "generate", "resolve", "superimpose", "download",
+              "host_copy"]
     print("| benchmark | median ms | " + " | ".join(stages) +
           " | drawn | projected | drawn/s (generate) | p_max/s | projected/s | vs atomic rand | vs atomic patch |")
     print("|---" * (len(stages) + 9) + "|")
