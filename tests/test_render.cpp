@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "pbvr/camera.hpp"
@@ -234,6 +235,25 @@ TEST_P(Render, BadInputThrowsAndTheRendererStaysUsable) {
   EXPECT_THROW(renderer.render(f.scene, f.tf, camera, f.settings), InvalidArgumentError);
   const Frame frame = renderer.render(f.scene, f.tf, f.camera, f.settings);
   EXPECT_GT(frame.stats.particlesEmitted, 0u);
+}
+
+TEST_P(Render, ASubpixelBufferBeyondMemoryIsAClearErrorAndTheRendererStaysUsable) {
+  if (GetParam() == BackendKind::Cpu)
+    GTEST_SKIP() << "the CPU's estimate is tested by CpuBinningMemory (without a 16 GiB image)";
+  SpxFrame f;
+  Renderer renderer(GetParam());
+  RenderSettings huge = f.settings;
+  huge.width = huge.height = 32768;
+  huge.subpixelLevel = 16;  // 2 TiB of subpixel keys
+  huge.imageMemory = ImageMemory::Device;
+  try {
+    renderer.render(f.scene, f.tf, f.camera, huge);
+    ADD_FAILURE() << "no error for 2 TiB of subpixel keys";
+  } catch (const OutOfMemoryError& error) {
+    EXPECT_NE(std::string(error.what()).find("subpixel buffer"), std::string::npos) << error.what();
+  }
+  const Frame frame = renderer.render(f.scene, f.tf, f.camera, f.settings);
+  EXPECT_GT(frame.stats.particlesProjected, 0u);
 }
 
 TEST_P(Render, ReusedFrameEqualsAFreshOne) {
