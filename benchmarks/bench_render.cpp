@@ -256,6 +256,7 @@ void registerAll() {
     for (const int percent : {0, 50, 90}) {
       FrameCase sweep = gpu ? dragon : rfa;
       sweep.transparent = percent / 100.0;
+      sweep.imageOnDevice = gpu;  // the download would hide what the TF saves
       registerFrame(
           "BM_Transparent/" + sweep.mesh + "/" + suffix + "/percent:" + std::to_string(percent),
           sweep, backend);
