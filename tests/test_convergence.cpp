@@ -15,7 +15,6 @@
 
 #include "pbvr/camera.hpp"
 #include "pbvr/image_metrics.hpp"
-#include "pbvr/mesh_generators.hpp"
 #include "pbvr/reference.hpp"
 #include "pbvr/renderer.hpp"
 #include "support/scenes.hpp"
@@ -130,26 +129,28 @@ TEST(Convergence, OpacityModeConvergesToTheReferenceAsOneOverSqrtFramesTimesLSqu
   EXPECT_NEAR(slope, -0.5, 0.1);
 }
 
+/// Paper mode's mean image is its reference's: what is left beyond the noise
+/// of the mean is small against one frame's noise, and unbiased.
+void expectPaperModeMatchesItsReference(const char* label, const FrameRun& run) {
+  std::printf("%s noise %.5f rmse32 %.5f systematic %.5f bias %.6f\n", label, run.singleFrameNoise,
+              run.meanRmse, run.systematic, run.meanBias);
+  EXPECT_LT(run.systematic, 0.1 * run.singleFrameNoise);
+  EXPECT_LT(std::abs(run.meanBias), 0.05 * run.singleFrameNoise);
+}
+
 TEST(Convergence, PaperModeConvergesToItsOwnReference) {
   SpxScene s;
   s.settings.density = DensityModel::Paper;
   s.settings.subpixelLevel = 4;
   s.settings.particleBudget = 100'000;
-  const FrameRun run = measure(s, s.settings, s.reference(s.settings), 32);
-  std::printf("paper noise %.5f rmse32 %.5f systematic %.5f bias %.6f\n", run.singleFrameNoise,
-              run.meanRmse, run.systematic, run.meanBias);
-  EXPECT_LT(run.systematic, 0.1 * run.singleFrameNoise);
-  EXPECT_LT(std::abs(run.meanBias), 0.05 * run.singleFrameNoise);
+  expectPaperModeMatchesItsReference("paper", measure(s, s.settings, s.reference(s.settings), 32));
 }
 
 TEST(Convergence, PaperModeWithATfTransparentOver90PercentKeepsItsExpectedImage) {
   // Thinning draws candidates only where the TF can be opaque: on a uniform
   // box whose scalar is x, only in the tenth of the box the TF makes visible.
   // The mean image must still be the reference's.
-  TetMesh mesh = makeGradedBoxMesh({.cubesPerAxis = 12, .volumeDecades = 0.0});
-  std::vector<double> x;
-  for (std::size_t p = 0; p < mesh.xyz.size(); p += 3) x.push_back(mesh.xyz[p]);
-  mesh.fields = {{"x", x}};
+  const TetMesh mesh = test::xRampBox(12);
   SpxScene s;
   s.scene = Scene(mesh.view(), "x");
   std::vector<Rgba> table(100, Rgba{0.2f, 0.6f, 1.0f, 0.0f});
@@ -160,11 +161,8 @@ TEST(Convergence, PaperModeWithATfTransparentOver90PercentKeepsItsExpectedImage)
   s.settings.subpixelLevel = 4;
   s.settings.particleBudget = 200'000;
   const FrameRun run = measure(s, s.settings, s.reference(s.settings), 32);
-  std::printf("tenth noise %.5f rmse32 %.5f systematic %.5f bias %.6f\n", run.singleFrameNoise,
-              run.meanRmse, run.systematic, run.meanBias);
   EXPECT_GT(run.singleFrameNoise, 0.01);  // the visible tenth covers much of the image
-  EXPECT_LT(run.systematic, 0.1 * run.singleFrameNoise);
-  EXPECT_LT(std::abs(run.meanBias), 0.05 * run.singleFrameNoise);
+  expectPaperModeMatchesItsReference("tenth", run);
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "pbvr/camera.hpp"
-#include "pbvr/mesh_generators.hpp"
 #include "pbvr/renderer.hpp"
 #include "pbvr/transfer_function.hpp"
 #include "support/backends.hpp"
@@ -101,10 +100,7 @@ TEST_P(WorkSkipping, CellsOutsideTheViewDrawNoCandidates) {
 TEST_P(WorkSkipping, ATfTransparentOver90PercentDrawsAboutATenthOfTheCandidates) {
   // A uniform box with the scalar x: a TF opaque only over the top tenth of
   // the range leaves candidates only in the cells that reach it.
-  TetMesh mesh = makeGradedBoxMesh({.cubesPerAxis = 20, .volumeDecades = 0.0});
-  std::vector<double> x;
-  for (std::size_t p = 0; p < mesh.xyz.size(); p += 3) x.push_back(mesh.xyz[p]);
-  mesh.fields = {{"x", x}};
+  const TetMesh mesh = test::xRampBox(20);
   const Scene scene(mesh.view(), "x");
   TransferFunction opaque({{1, 1, 1, 0.5f}, {1, 1, 1, 0.5f}}, scene.scalarMin(), scene.scalarMax());
   std::vector<Rgba> table(100, Rgba{1, 1, 1, 0.0f});

@@ -1,8 +1,12 @@
 // Test helpers: meshes and scenes used by several render tests.
 #pragma once
 
+#include <cstddef>
+#include <vector>
+
 #include "pbvr/io.hpp"
 #include "pbvr/mesh.hpp"
+#include "pbvr/mesh_generators.hpp"
 #include "pbvr/scene.hpp"
 #include "support/test_data.hpp"
 
@@ -22,6 +26,16 @@ inline TetMesh frontAndBackTets() {
               -3, -3, -2, 3, -3, -2, 0, 3, -2, 0, 0, -1};  // back
   mesh.tets = {0, 1, 2, 3, 4, 5, 6, 7};
   mesh.fields.push_back({"s", {1, 1, 1, 1, 0, 0, 0, 0}});
+  return mesh;
+}
+
+/// A uniform box of n^3 cubes (6 tets each) whose only field, "x", is the x
+/// coordinate: the scalar is spread evenly over the volume.
+inline TetMesh xRampBox(int cubesPerAxis) {
+  TetMesh mesh = makeGradedBoxMesh({.cubesPerAxis = cubesPerAxis, .volumeDecades = 0.0});
+  std::vector<double> x;
+  for (std::size_t p = 0; p < mesh.xyz.size(); p += 3) x.push_back(mesh.xyz[p]);
+  mesh.fields = {{"x", x}};
   return mesh;
 }
 
