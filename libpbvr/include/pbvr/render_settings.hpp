@@ -22,8 +22,10 @@ enum class Classification {
 /// How many particles a cell gets and which of them are kept (ARCHITECTURE.md,
 /// decision 5).
 enum class DensityModel {
-  /// The seed's model (default): p_cell = V_cell / V_grid * p_max, rounded
-  /// stochastically; a particle is kept with probability alpha(s). Its expected
+  /// The seed's model (default): p_cell = V_cell / V_grid * p_max particles,
+  /// each kept with probability alpha(s). Drawn as a Poisson count at
+  /// p_cell * a (a the cell's largest opacity) kept with alpha(s) / a: the same
+  /// kept particles without drawing those the TF rejects. Its expected
   /// image is the emission-absorption integral with extinction per unit ray
   /// length sigma = (p_max / V_grid) * alpha(s) * A_sub(z) * cos(theta), where
   /// A_sub(z) is the world area of one subpixel at view depth z and theta the
@@ -59,8 +61,9 @@ struct RenderSettings {
   int height = 512;
   /// Subpixel level l: each pixel holds l x l subpixels (1..16).
   int subpixelLevel = 3;
-  /// Particle budget p_max: the expected number of generated particles,
-  /// at most kMaxParticleBudget.
+  /// Particle budget p_max: in paper mode the expected number of candidates
+  /// with a fully opaque TF (fewer are drawn where the TF is transparent); in
+  /// opacity-correct mode a cap. At most kMaxParticleBudget.
   std::uint64_t particleBudget = 1'000'000;
   DensityModel density = DensityModel::Paper;
   /// Opacity-correct mode: the length (world units) over which a TF opacity
