@@ -230,6 +230,9 @@ TEST_P(Render, BadInputThrowsAndTheRendererStaysUsable) {
   bad = f.settings;
   bad.threads = RenderSettings::kMaxThreads + 1;
   EXPECT_THROW(renderer.render(f.scene, f.tf, f.camera, bad), InvalidArgumentError);
+  bad = f.settings;
+  bad.imageMemory = static_cast<ImageMemory>(7);
+  EXPECT_THROW(renderer.render(f.scene, f.tf, f.camera, bad), InvalidArgumentError);
   Camera camera = f.camera;
   camera.eye = camera.target;
   EXPECT_THROW(renderer.render(f.scene, f.tf, camera, f.settings), InvalidArgumentError);
