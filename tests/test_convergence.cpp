@@ -22,13 +22,10 @@
 namespace pbvr {
 namespace {
 
-struct SpxScene {
-  Scene scene{test::spxMesh().view(), "density"};
-  TransferFunction tf = TransferFunction::preset("rainbow", 0.5f);
+struct SpxScene : test::SpxRainbow {
   Camera camera;
   RenderSettings settings;
-  SpxScene() {
-    tf.setRange(scene.scalarMin(), scene.scalarMax());
+  SpxScene() : SpxRainbow(0.5f) {
     settings.width = settings.height = 40;
     settings.unitDistance = 0.3;  // SPX is about 14 units across
     settings.seed = 3;

@@ -10,13 +10,10 @@
 namespace pbvr {
 namespace {
 
-struct SpxSetup {
-  Scene scene{test::spxMesh().view(), "density"};
-  TransferFunction tf = TransferFunction::preset("rainbow", 0.5f);
+struct SpxSetup : test::SpxRainbow {
   Camera camera;
   RenderSettings settings;
-  SpxSetup() {
-    tf.setRange(scene.scalarMin(), scene.scalarMax());
+  SpxSetup() : SpxRainbow(0.5f) {
     settings.width = settings.height = 40;
     settings.particleBudget = 50'000;
     settings.seed = 11;

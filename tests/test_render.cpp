@@ -58,14 +58,11 @@ bool identical(const Image& a, const Image& b) {
   return true;
 }
 
-struct SpxFrame {
-  Scene scene{test::spxMesh().view(), "density"};
-  TransferFunction tf = TransferFunction::preset("rainbow", 0.8f);
+struct SpxFrame : test::SpxRainbow {
   RenderSettings settings;
   Camera camera;
 
-  SpxFrame() {
-    tf.setRange(scene.scalarMin(), scene.scalarMax());
+  SpxFrame() : SpxRainbow(0.8f) {
     settings.width = 160;
     settings.height = 120;
     settings.subpixelLevel = 2;

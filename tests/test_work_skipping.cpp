@@ -21,12 +21,9 @@ bool identical(const Image& a, const Image& b) {
          std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Rgba)) == 0;
 }
 
-struct SpxView {
-  Scene scene{test::spxMesh().view(), "density"};
-  TransferFunction tf = TransferFunction::preset("rainbow", 0.6f);
+struct SpxView : test::SpxRainbow {
   RenderSettings settings;
-  SpxView() {
-    tf.setRange(scene.scalarMin(), scene.scalarMax());
+  SpxView() : SpxRainbow(0.6f) {
     settings.width = 96;
     settings.height = 72;
     settings.particleBudget = 300'000;

@@ -8,6 +8,7 @@
 #include "pbvr/mesh.hpp"
 #include "pbvr/mesh_generators.hpp"
 #include "pbvr/scene.hpp"
+#include "pbvr/transfer_function.hpp"
 #include "support/test_data.hpp"
 
 namespace pbvr::test {
@@ -17,6 +18,16 @@ inline const TetMesh& spxMesh() {
   static const TetMesh mesh = readMesh(dataFile("spx.inp"));
   return mesh;
 }
+
+/// spx.inp's "density" field with the rainbow preset (opacity ramp up to
+/// `maxOpacity`) over the field's range: the scene most render tests share.
+struct SpxRainbow {
+  Scene scene{spxMesh().view(), "density"};
+  TransferFunction tf;
+  explicit SpxRainbow(float maxOpacity) : tf(TransferFunction::preset("rainbow", maxOpacity)) {
+    tf.setRange(scene.scalarMin(), scene.scalarMax());
+  }
+};
 
 /// Two unit tets on the z axis, one in front of the other as seen from +z:
 /// the front one (z in [1, 2]) has scalar 1, the back one (z in [-2, -1]) 0.
