@@ -1,14 +1,16 @@
-// The CPU backend's batched sampler (cpu/simd_sampling.hpp) against the
-// scalar sampleParticle, candidate by candidate and bit for bit: emission,
-// visibility, subpixel and key, over random cells, seeds, transfer functions,
-// cameras (points in front of, inside, beside and behind the frustum, cells cut
-// by the near plane) and both density models. The CUDA backend runs the scalar
-// code, so any difference would break the CPU-CUDA bit-identity.
+// The CPU backend's batched samplers (cpu/simd_sampling.hpp), each one this
+// CPU runs, against the scalar sampleParticle, candidate by candidate and bit
+// for bit: emission, visibility, subpixel and key, over random cells, seeds,
+// transfer functions, cameras (points in front of, inside, beside and behind
+// the frustum, cells cut by the near plane) and both density models. The CUDA
+// backend runs the scalar code, so any difference would break the CPU-CUDA
+// bit-identity. Also which sampler the dispatcher picks.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <ostream>
 #include <random>
 #include <vector>
 
@@ -18,7 +20,22 @@
 #include "pbvr/camera.hpp"
 
 namespace pbvr::detail {
+
+void PrintTo(SimdIsa isa, std::ostream* out);  // names, not bytes, in failures
+
 namespace {
+
+const char* isaName(SimdIsa isa) {
+  switch (isa) {
+    case SimdIsa::kAvx512:
+      return "Avx512";
+    case SimdIsa::kAvx2:
+      return "Avx2";
+    case SimdIsa::kScalar:
+      break;
+  }
+  return "Scalar";
+}
 
 struct Mismatches {
   std::uint64_t candidates = 0, emitted = 0, inView = 0, logarithm = 0, failures = 0;
@@ -128,9 +145,9 @@ void compareBatch(const std::vector<Candidate>& batch, const ParticleFrame& fram
   }
 }
 
-void runModel(int density, int classification) {
-  const BatchSampler sampler = simdBatchSampler(classification, density);
-  if (sampler == nullptr) GTEST_SKIP() << "no batched sampler on this CPU";
+void runModel(int density, int classification, SimdIsa isa) {
+  const BatchSampler sampler = batchSamplerFor(isa, classification, density);
+  ASSERT_NE(sampler, nullptr) << "the CPU runs it, but the build has no sampler for it";
   std::mt19937_64 rng(0x5eed + density * 7 + classification);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   Mismatches m;
@@ -192,20 +209,71 @@ void runModel(int density, int classification) {
   if (density == kOpacityDensity) EXPECT_GT(m.logarithm, 20u);
 }
 
-TEST(CpuSimd, PaperDensityMatchesScalar) {
-  runModel(kPaperDensity, kPost);
+/// Every batched sampler this CPU can run, each called explicitly: the
+/// dispatcher picks only one, and a CPU without AVX-512 gets the one below it.
+class CpuSimdSampler : public ::testing::TestWithParam<SimdIsa> {
+ protected:
+  void SetUp() override {
+    if (!cpuRunsSimdIsa(GetParam())) GTEST_SKIP() << "this CPU lacks " << isaName(GetParam());
+  }
+};
+
+TEST_P(CpuSimdSampler, PaperDensityMatchesScalar) {
+  runModel(kPaperDensity, kPost, GetParam());
 }
-TEST(CpuSimd, OpacityDensityMatchesScalar) {
-  runModel(kOpacityDensity, kPost);
+TEST_P(CpuSimdSampler, OpacityDensityMatchesScalar) {
+  runModel(kOpacityDensity, kPost, GetParam());
 }
-TEST(CpuSimd, PixelClassificationMatchesScalar) {
-  runModel(kOpacityDensity, kPixel);
+TEST_P(CpuSimdSampler, PixelClassificationMatchesScalar) {
+  runModel(kOpacityDensity, kPixel, GetParam());
 }
+
+INSTANTIATE_TEST_SUITE_P(CpuSimd, CpuSimdSampler, ::testing::Values(SimdIsa::kAvx512),
+                         [](const ::testing::TestParamInfo<SimdIsa>& info) {
+                           return isaName(info.param);
+                         });
 
 TEST(CpuSimd, PreClassificationStaysScalar) {
   EXPECT_EQ(simdBatchSampler(kPre, kPaperDensity), nullptr);
   EXPECT_EQ(simdBatchSampler(kPre, kOpacityDensity), nullptr);
+  for (const SimdIsa isa : {SimdIsa::kScalar, SimdIsa::kAvx2, SimdIsa::kAvx512}) {
+    EXPECT_EQ(batchSamplerFor(isa, kPre, kPaperDensity), nullptr) << isaName(isa);
+    EXPECT_EQ(batchSamplerFor(isa, kPre, kOpacityDensity), nullptr) << isaName(isa);
+  }
+}
+
+TEST(CpuSimd, ScalarHasNoBatchedSampler) {
+  EXPECT_TRUE(cpuRunsSimdIsa(SimdIsa::kScalar));
+  for (const int classification : {kPost, kPixel})
+    for (const int density : {kPaperDensity, kOpacityDensity})
+      EXPECT_EQ(batchSamplerFor(SimdIsa::kScalar, classification, density), nullptr);
+}
+
+TEST(CpuSimdDispatch, PicksTheWidestIsaTheCpuHas) {
+  EXPECT_EQ(chooseSimdIsa(true, true), SimdIsa::kAvx512);
+  EXPECT_EQ(chooseSimdIsa(true, false), SimdIsa::kAvx512);
+  EXPECT_EQ(chooseSimdIsa(false, true), SimdIsa::kAvx2);
+  EXPECT_EQ(chooseSimdIsa(false, false), SimdIsa::kScalar);
+}
+
+TEST(CpuSimdDispatch, UsesThisCpusFeatures) {
+  const SimdIsa chosen =
+      chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2));
+  for (const int classification : {kPost, kPixel})
+    for (const int density : {kPaperDensity, kOpacityDensity})
+      EXPECT_EQ(simdBatchSampler(classification, density),
+                batchSamplerFor(chosen, classification, density))
+          << isaName(chosen) << " " << classification << " " << density;
+  if (cpuRunsSimdIsa(SimdIsa::kAvx512)) {
+    EXPECT_EQ(chosen, SimdIsa::kAvx512);
+    EXPECT_NE(simdBatchSampler(kPost, kPaperDensity), nullptr);
+  }
 }
 
 }  // namespace
+
+void PrintTo(SimdIsa isa, std::ostream* out) {
+  *out << isaName(isa);
+}
+
 }  // namespace pbvr::detail

@@ -274,15 +274,49 @@ PBVR_AVX512 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes
 }  // namespace
 #endif
 
-BatchSampler simdBatchSampler(int classification, int density) {
+SimdIsa chooseSimdIsa(bool hasAvx512f, bool hasAvx2) {
+  if (hasAvx512f) return SimdIsa::kAvx512;
+  if (hasAvx2) return SimdIsa::kAvx2;
+  return SimdIsa::kScalar;
+}
+
+bool cpuRunsSimdIsa(SimdIsa isa) {
 #if defined(PBVR_SIMD_X86)
-  if (classification == kPre || !__builtin_cpu_supports("avx512f")) return nullptr;
-  return density == kOpacityDensity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
+  switch (isa) {
+    case SimdIsa::kAvx512:
+      return __builtin_cpu_supports("avx512f");
+    case SimdIsa::kAvx2:
+      return __builtin_cpu_supports("avx2");
+    case SimdIsa::kScalar:
+      break;
+  }
+#endif
+  return isa == SimdIsa::kScalar;
+}
+
+BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density) {
+#if defined(PBVR_SIMD_X86)
+  if (classification == kPre) return nullptr;
+  const bool opacity = density == kOpacityDensity;
+  switch (isa) {
+    case SimdIsa::kAvx512:
+      return opacity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
+    case SimdIsa::kAvx2:
+    case SimdIsa::kScalar:
+      break;
+  }
 #else
+  (void)isa;
   (void)classification;
   (void)density;
-  return nullptr;
 #endif
+  return nullptr;
+}
+
+BatchSampler simdBatchSampler(int classification, int density) {
+  const SimdIsa isa =
+      chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2));
+  return batchSamplerFor(isa, classification, density);
 }
 
 }  // namespace pbvr::detail

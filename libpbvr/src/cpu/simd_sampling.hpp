@@ -69,9 +69,26 @@ struct alignas(64) LaneResults {
 using BatchSampler = void (*)(const CellSlots& cells, const CandidateLanes& lanes,
                               const ParticleFrame& frame, LaneResults& out);
 
-/// The batched sampler for a mode on this CPU, or null where there is none
-/// (the CPU lacks AVX-512, the build is not for x86-64, or the mode is
-/// pre-classification): then use sampleParticle.
+/// The instruction sets with a batched sampler, narrowest first.
+enum class SimdIsa { kScalar, kAvx2, kAvx512 };
+
+/// The sampler a CPU with these features gets: the widest it can run. A pure
+/// function of its inputs, so that the choice is tested on any CPU.
+SimdIsa chooseSimdIsa(bool hasAvx512f, bool hasAvx2);
+
+/// Whether this CPU runs `isa`'s instructions: kScalar always, the others only
+/// in a build for x86-64 (the OS must save their registers, which
+/// __builtin_cpu_supports checks).
+bool cpuRunsSimdIsa(SimdIsa isa);
+
+/// The batched sampler of `isa` for a mode, or null for kScalar, for
+/// pre-classification and where the build has no code for `isa`. The caller
+/// checks cpuRunsSimdIsa(isa) first: the tests call each one explicitly.
+BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density);
+
+/// The batched sampler for a mode on this CPU: that of chooseSimdIsa(its
+/// features), or null where there is none (none for that ISA, a build not for
+/// x86-64, or pre-classification): then use sampleParticle.
 BatchSampler simdBatchSampler(int classification, int density);
 
 }  // namespace pbvr::detail
