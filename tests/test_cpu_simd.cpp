@@ -157,8 +157,12 @@ void runModel(int density, int classification, SimdIsa isa) {
         randomTable(rng, sizes[scene % 5], density == kOpacityDensity && scene % 2 == 0);
     const float rangeMin = -1.0f + unit(rng), rangeMax = rangeMin + 0.1f + 2.0f * unit(rng);
     const Camera camera = randomCamera(rng, scene % 4 == 3);
-    const int widthSub = 64 + static_cast<int>(rng() % 2048),
-              heightSub = 64 + static_cast<int>(rng() % 2048);
+    // Some subpixel grids so fine that a float's last bit of sx or sy often
+    // decides the subpixel: a rounding that differs from the scalar code's
+    // shows there, not only in the key's depth.
+    const int fine = scene % 6 == 5 ? 1 << 22 : 0;
+    const int widthSub = fine + 64 + static_cast<int>(rng() % 2048),
+              heightSub = fine + 64 + static_cast<int>(rng() % 2048);
     ParticleFrame frame{
         rng(), makeTfView(table.data(), static_cast<int>(table.size()), rangeMin, rangeMax),
         makeProjection(camera, widthSub, heightSub), classification, density};
