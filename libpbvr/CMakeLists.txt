@@ -22,6 +22,7 @@ add_library(pbvr STATIC
   src/cpu/cell_bounds.cpp
   src/cpu/tile_bins.cpp
   src/cpu/simd_sampling.cpp
+  src/cpu/simd_sampling_avx2.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp
   src/io/pfm_format.cpp
@@ -47,7 +48,8 @@ target_link_libraries(pbvr PUBLIC Threads::Threads)
 # The batched sampler must round as the scalar core code does (and as nvcc
 # with --fmad=false does): no fused multiply-adds, even where the target has them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/cpu/simd_sampling.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  set_source_files_properties(src/cpu/simd_sampling.cpp src/cpu/simd_sampling_avx2.cpp
+    PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
 
 if(PBVR_WITH_CUDA)

@@ -232,7 +232,8 @@ TEST_P(CpuSimdSampler, PixelClassificationMatchesScalar) {
   runModel(kOpacityDensity, kPixel, GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(CpuSimd, CpuSimdSampler, ::testing::Values(SimdIsa::kAvx512),
+INSTANTIATE_TEST_SUITE_P(CpuSimd, CpuSimdSampler,
+                         ::testing::Values(SimdIsa::kAvx512, SimdIsa::kAvx2),
                          [](const ::testing::TestParamInfo<SimdIsa>& info) {
                            return isaName(info.param);
                          });

@@ -1,4 +1,5 @@
-// pbvr: batched candidate sampling with AVX-512 (see simd_sampling.hpp).
+// pbvr: batched candidate sampling with AVX-512, and the choice of sampler
+// (see simd_sampling.hpp).
 //
 // Every step below mirrors a line of core/particle.hpp and the functions it
 // calls, in the same order of operations; comparisons use the ordered
@@ -297,11 +298,12 @@ bool cpuRunsSimdIsa(SimdIsa isa) {
 BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density) {
 #if defined(PBVR_SIMD_X86)
   if (classification == kPre) return nullptr;
-  const bool opacity = density == kOpacityDensity;
   switch (isa) {
     case SimdIsa::kAvx512:
-      return opacity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
+      return density == kOpacityDensity ? &sampleBatch<kOpacityDensity>
+                                        : &sampleBatch<kPaperDensity>;
     case SimdIsa::kAvx2:
+      return avx2BatchSampler(density);
     case SimdIsa::kScalar:
       break;
   }

@@ -1,18 +1,23 @@
-// pbvr: the CPU backend's batched candidate sampling (AVX-512).
+// pbvr: the CPU backend's batched candidate sampling (AVX-512, or AVX2).
 //
 // sampleParticle (core/particle.hpp) draws one candidate at a time; on the CPU
 // most of a frame goes there. The batched sampler runs 16 candidates per step
-// (of one cell or of up to 16, see CellSlots) with the same operations in the same order (Philox by
-// 32x32 multiplies, Glassner's fold as selects, interpolation with separate multiplies and adds,
-// the TF lookup as a gather, the opacity test in double where the scalar code uses double), so
-// every candidate's result is bit-identical to sampleParticle's; the rare candidates that need the
-// logarithm of the opacity-correct test are finished by the scalar code.
-// The file is compiled with -ffp-contract=off: a fused multiply-add would
-// round differently from the scalar code and from the CUDA backend.
+// (of one cell or of up to 16, see CellSlots) with the same operations in the
+// same order (Philox by 32x32 multiplies, Glassner's fold as selects,
+// interpolation with separate multiplies and adds, the TF lookup as a gather,
+// the opacity test in double where the scalar code uses double), so every
+// candidate's result is bit-identical to sampleParticle's; the rare candidates
+// that need the logarithm of the opacity-correct test are finished by the
+// scalar code. The files are compiled with -ffp-contract=off: a fused
+// multiply-add would round differently from the scalar code and from the CUDA
+// backend.
 //
 // Covers post- and pixel-classification (they sample alike) in both density
 // models; pre-classification stays on the scalar path. Chosen at run time:
-// the library still runs on any x86-64 CPU, and builds elsewhere.
+// AVX-512 (simd_sampling.cpp) where the CPU has it, else AVX2 as two halves of
+// 8 lanes (simd_sampling_avx2.cpp: many AMD and older Intel CPUs have no
+// AVX-512), else the scalar code. The library still runs on any x86-64 CPU,
+// and builds elsewhere.
 #pragma once
 
 #include <cstdint>
@@ -21,7 +26,7 @@
 
 namespace pbvr::detail {
 
-/// Candidates per batch: one AVX-512 register of 32-bit lanes.
+/// Candidates per batch: one AVX-512 register of 32-bit lanes, two of AVX2.
 inline constexpr int kSimdLanes = 16;
 
 /// The corners of up to kSimdLanes cells, one slot each and transposed
@@ -85,6 +90,10 @@ bool cpuRunsSimdIsa(SimdIsa isa);
 /// pre-classification and where the build has no code for `isa`. The caller
 /// checks cpuRunsSimdIsa(isa) first: the tests call each one explicitly.
 BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density);
+
+/// The AVX2 sampler of a density mode (simd_sampling_avx2.cpp), for
+/// batchSamplerFor; null in a build not for x86-64.
+BatchSampler avx2BatchSampler(int density);
 
 /// The batched sampler for a mode on this CPU: that of chooseSimdIsa(its
 /// features), or null where there is none (none for that ISA, a build not for
