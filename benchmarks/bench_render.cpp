@@ -51,6 +51,9 @@ struct FrameCase {
   double transparent = 0.0;
   bool imageOnDevice = false;
   bool cameraOnly = false;  // every frame the same seed, a new camera: the budget is kept
+  /// Pre-classification colours the vertices and interpolates RGBA per
+  /// particle: another sampling path than post's TF lookup.
+  Classification classification = Classification::Post;
 };
 
 std::string dataDir() {
@@ -180,7 +183,7 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
     settings.height = frameCase.height;
     settings.subpixelLevel = frameCase.subpixelLevel;
     settings.particleBudget = frameCase.particles;
-    settings.classification = Classification::Post;
+    settings.classification = frameCase.classification;
     if (frameCase.imageOnDevice) settings.imageMemory = ImageMemory::Device;
     Camera camera =
         Camera::frame(scene.bounds(), static_cast<double>(frameCase.width) / frameCase.height,
@@ -242,6 +245,9 @@ void registerAll() {
     registerFrame("BM_Frame/dragon/" + suffix, dragon, backend);
     registerFrame("BM_Frame/bluntfin/" + suffix, bluntfin, backend);
     registerFrame("BM_Frame/spx/" + suffix, spx, backend);
+    FrameCase pre = rfa;
+    pre.classification = Classification::Pre;
+    registerFrame("BM_PreClassification/rfa/" + suffix, pre, backend);
     if (gpu) {
       // The image left in GPU memory (ImageMemory::Device): no download.
       for (FrameCase frameCase : {dragon, bluntfin}) {
