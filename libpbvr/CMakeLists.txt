@@ -21,6 +21,7 @@ add_library(pbvr STATIC
   src/cpu/host_buffer.cpp
   src/cpu/cell_bounds.cpp
   src/cpu/tile_bins.cpp
+  src/cpu/simd_dispatch.cpp
   src/cpu/simd_sampling.cpp
   src/cpu/simd_sampling_avx2.cpp
   src/io/avs_ucd_reader.cpp

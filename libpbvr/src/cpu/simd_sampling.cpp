@@ -1,5 +1,4 @@
-// pbvr: batched candidate sampling with AVX-512, and the choice of sampler
-// (see simd_sampling.hpp).
+// pbvr: batched candidate sampling with AVX-512 (see simd_sampling.hpp).
 //
 // Every step below mirrors a line of core/particle.hpp and the functions it
 // calls, in the same order of operations; comparisons use the ordered
@@ -275,50 +274,15 @@ PBVR_AVX512 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes
 }  // namespace
 #endif
 
-SimdIsa chooseSimdIsa(bool hasAvx512f, bool hasAvx2) {
-  if (hasAvx512f) return SimdIsa::kAvx512;
-  if (hasAvx2) return SimdIsa::kAvx2;
-  return SimdIsa::kScalar;
-}
-
-bool cpuRunsSimdIsa(SimdIsa isa) {
-#if defined(PBVR_SIMD_X86)
-  switch (isa) {
-    case SimdIsa::kAvx512:
-      return __builtin_cpu_supports("avx512f");
-    case SimdIsa::kAvx2:
-      return __builtin_cpu_supports("avx2");
-    case SimdIsa::kScalar:
-      break;
-  }
-#endif
-  return isa == SimdIsa::kScalar;
-}
-
-BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density) {
+BatchSampler avx512BatchSampler(int classification, int density) {
 #if defined(PBVR_SIMD_X86)
   if (classification == kPre) return nullptr;
-  switch (isa) {
-    case SimdIsa::kAvx512:
-      return density == kOpacityDensity ? &sampleBatch<kOpacityDensity>
-                                        : &sampleBatch<kPaperDensity>;
-    case SimdIsa::kAvx2:
-      return avx2BatchSampler(density);
-    case SimdIsa::kScalar:
-      break;
-  }
+  return density == kOpacityDensity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
 #else
-  (void)isa;
   (void)classification;
   (void)density;
-#endif
   return nullptr;
-}
-
-BatchSampler simdBatchSampler(int classification, int density) {
-  const SimdIsa isa =
-      chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2));
-  return batchSamplerFor(isa, classification, density);
+#endif
 }
 
 }  // namespace pbvr::detail

@@ -16,8 +16,8 @@
 // models; pre-classification stays on the scalar path. Chosen at run time:
 // AVX-512 (simd_sampling.cpp) where the CPU has it, else AVX2 as two halves of
 // 8 lanes (simd_sampling_avx2.cpp: many AMD and older Intel CPUs have no
-// AVX-512), else the scalar code. The library still runs on any x86-64 CPU,
-// and builds elsewhere.
+// AVX-512), else the scalar code (simd_dispatch.cpp chooses). The library still runs on any x86-64
+// CPU, and builds elsewhere.
 #pragma once
 
 #include <cstdint>
@@ -91,9 +91,11 @@ bool cpuRunsSimdIsa(SimdIsa isa);
 /// checks cpuRunsSimdIsa(isa) first: the tests call each one explicitly.
 BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density);
 
-/// The AVX2 sampler of a density mode (simd_sampling_avx2.cpp), for
-/// batchSamplerFor; null in a build not for x86-64.
-BatchSampler avx2BatchSampler(int density);
+/// The AVX-512 (simd_sampling.cpp) and AVX2 (simd_sampling_avx2.cpp) samplers
+/// of a mode, for batchSamplerFor (simd_dispatch.cpp); null for
+/// pre-classification and in a build not for x86-64.
+BatchSampler avx512BatchSampler(int classification, int density);
+BatchSampler avx2BatchSampler(int classification, int density);
 
 /// The batched sampler for a mode on this CPU: that of chooseSimdIsa(its
 /// features), or null where there is none (none for that ISA, a build not for

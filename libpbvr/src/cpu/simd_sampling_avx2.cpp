@@ -337,10 +337,12 @@ PBVR_AVX2 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes,
 }  // namespace
 #endif
 
-BatchSampler avx2BatchSampler(int density) {
+BatchSampler avx2BatchSampler(int classification, int density) {
 #if defined(PBVR_SIMD_X86)
+  if (classification == kPre) return nullptr;
   return density == kOpacityDensity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
 #else
+  (void)classification;
   (void)density;
   return nullptr;
 #endif

@@ -1,0 +1,50 @@
+// pbvr: the choice of batched sampler (see simd_sampling.hpp): which ISA this
+// CPU runs, and that ISA's sampler for a mode. Kept apart from the samplers,
+// which each hold the code of one ISA.
+#include "cpu/simd_sampling.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PBVR_SIMD_X86 1
+#endif
+
+namespace pbvr::detail {
+
+SimdIsa chooseSimdIsa(bool hasAvx512f, bool hasAvx2) {
+  if (hasAvx512f) return SimdIsa::kAvx512;
+  if (hasAvx2) return SimdIsa::kAvx2;
+  return SimdIsa::kScalar;
+}
+
+bool cpuRunsSimdIsa(SimdIsa isa) {
+#if defined(PBVR_SIMD_X86)
+  switch (isa) {
+    case SimdIsa::kAvx512:
+      return __builtin_cpu_supports("avx512f");
+    case SimdIsa::kAvx2:
+      return __builtin_cpu_supports("avx2");
+    case SimdIsa::kScalar:
+      break;
+  }
+#endif
+  return isa == SimdIsa::kScalar;
+}
+
+BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density) {
+  switch (isa) {
+    case SimdIsa::kAvx512:
+      return avx512BatchSampler(classification, density);
+    case SimdIsa::kAvx2:
+      return avx2BatchSampler(classification, density);
+    case SimdIsa::kScalar:
+      break;
+  }
+  return nullptr;
+}
+
+BatchSampler simdBatchSampler(int classification, int density) {
+  const SimdIsa isa =
+      chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2));
+  return batchSamplerFor(isa, classification, density);
+}
+
+}  // namespace pbvr::detail
