@@ -2,9 +2,10 @@
 // CPU runs, against the scalar sampleParticle, candidate by candidate and bit
 // for bit: emission, visibility, subpixel and key, over random cells, seeds,
 // transfer functions, cameras (points in front of, inside, beside and behind
-// the frustum, cells cut by the near plane) and both density models. The CUDA
-// backend runs the scalar code, so any difference would break the CPU-CUDA
-// bit-identity. Also which sampler the dispatcher picks.
+// the frustum, cells cut by the near plane), every classification and both
+// density models. The CUDA backend runs the scalar code, so any difference
+// would break the CPU-CUDA bit-identity. Also which sampler the dispatcher
+// picks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "core/particle.hpp"
+#include "core/superimpose.hpp"
 #include "cpu/simd_sampling.hpp"
 #include "frame_plan.hpp"
 #include "pbvr/camera.hpp"
@@ -39,6 +41,7 @@ const char* isaName(SimdIsa isa) {
 
 struct Mismatches {
   std::uint64_t candidates = 0, emitted = 0, inView = 0, logarithm = 0, failures = 0;
+  std::uint64_t boundary = 0;  // visible channels one ulp from packRgb8's rounding boundary
 };
 
 std::vector<Rgba> randomTable(std::mt19937_64& rng, int size, bool opaque) {
@@ -83,6 +86,52 @@ CellData randomCell(std::mt19937_64& rng, float scalarLo, float scalarHi) {
   return cell;
 }
 
+/// The smallest float that packRgb8 turns into `level` (1..255): values an
+/// ulp or two either side of it round to `level` or to `level - 1`.
+float packBoundary(int level) {
+  auto channel = [](float v) { return static_cast<int>(packRgb8(v, 0.0f, 0.0f) & 0xffu); };
+  float v = (static_cast<float>(level) - 0.5f) / 255.0f;
+  while (channel(v) >= level) v = std::nextafter(v, 0.0f);
+  while (channel(v) < level) v = std::nextafter(v, 1.0f);
+  return v;
+}
+
+/// Pre-classification corner colours: the TF at the corners' scalars, as the
+/// backend classifies vertices. Every third cell instead gets colours within
+/// an ulp of packRgb8's rounding boundaries: interpolated, they round to one
+/// level or the next by their last bits, so that a rounding unlike the
+/// scalar code's changes the key (elsewhere the 8 bits hide it). Some cells
+/// get channels outside [0, 1], and one a NaN, which packRgb8 clamps.
+void colourCorners(std::mt19937_64& rng, const TfView& tf, std::size_t c, CellData& cell) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int k = 0; k < 4; ++k) cell.color[k] = classifyVertex(tf, cell.scalar[k]);
+  if (c % 3 == 1) {
+    const float level[3] = {packBoundary(1 + static_cast<int>(rng() % 255)),
+                            packBoundary(1 + static_cast<int>(rng() % 255)),
+                            packBoundary(1 + static_cast<int>(rng() % 255))};
+    auto nudge = [&](float v) {  // v, or one ulp either side
+      const int step = static_cast<int>(rng() % 3) - 1;
+      return step == 0 ? v : std::nextafter(v, step < 0 ? 0.0f : 1.0f);
+    };
+    for (int k = 0; k < 4; ++k)
+      cell.color[k] = {nudge(level[0]), nudge(level[1]), nudge(level[2]), cell.color[k].a};
+  } else if (c % 13 == 2) {
+    for (int k = 0; k < 4; ++k) {
+      cell.color[k].r = 3.0f * unit(rng) - 1.0f;
+      cell.color[k].b = 3.0f * unit(rng) - 1.0f;
+    }
+  }
+  if (c == 9) cell.color[2].g = std::numeric_limits<float>::quiet_NaN();
+}
+
+constexpr float Rgba::*kRgb[3] = {&Rgba::r, &Rgba::g, &Rgba::b};
+
+/// Whether v's channel lies within an ulp of a rounding boundary.
+bool besideBoundary(float v) {
+  return packRgb8(std::nextafter(v, -1.0f), 0.0f, 0.0f) !=
+         packRgb8(std::nextafter(v, 2.0f), 0.0f, 0.0f);
+}
+
 struct Candidate {
   const CellData* cell;
   std::uint64_t cellId, index;
@@ -97,7 +146,7 @@ void compareBatch(const std::vector<Candidate>& batch, const ParticleFrame& fram
     int slot = -1;  // cells drawn twice share a slot
     for (int s = 0; s < slots.count; ++s)
       if (slots.cellId[s] == c.cellId) slot = s;
-    if (slot < 0) slot = slots.add(*c.cell, c.cellId);
+    if (slot < 0) slot = slots.add(*c.cell, c.cellId, frame.classification);
     lanes.slot[lanes.count] = slot;
     lanes.index[lanes.count++] = c.index;
   }
@@ -121,13 +170,25 @@ void compareBatch(const std::vector<Candidate>& batch, const ParticleFrame& fram
                     << " key " << results.key[i] << ", scalar " << p.emitted << " " << p.inView
                     << " " << p.subpixel << " " << p.key;
 
+    const RandomWords r = randomWords(frame.seed, cellId, index, RandomPurpose::Particle);
+    const Barycentric w =
+        glassnerFold(unitOpenFloat(r.w[0]), unitOpenFloat(r.w[1]), unitOpenFloat(r.w[2]));
+    float alpha = lookupTf(frame.tf, weigh(w, cell.scalar)).a;
+    if (frame.classification == kPre) {
+      const float opacity[4] = {cell.color[0].a, cell.color[1].a, cell.color[2].a, cell.color[3].a};
+      alpha = weigh(w, opacity);
+      // Count the visible channels whose last bit decides their 8-bit level,
+      // to show the comparison saw the roundings.
+      for (int channel = 0; channel < 3 && p.inView; ++channel) {
+        float v[4];
+        for (int k = 0; k < 4; ++k) v[k] = cell.color[k].*kRgb[channel];
+        m.boundary += besideBoundary(weigh(w, v));
+      }
+    }
+
     // Count the candidates the squeeze leaves to the logarithm, to show the
     // scalar fallback ran (the same arithmetic as keepCandidate's).
     if (frame.density == kOpacityDensity) {
-      const RandomWords r = randomWords(frame.seed, cellId, index, RandomPurpose::Particle);
-      const Barycentric w =
-          glassnerFold(unitOpenFloat(r.w[0]), unitOpenFloat(r.w[1]), unitOpenFloat(r.w[2]));
-      const float alpha = lookupTf(frame.tf, weigh(w, cell.scalar)).a;
       const float px = weigh(w, cell.x), py = weigh(w, cell.y), pz = weigh(w, cell.z);
       const Projected q = projectPoint(frame.projection, px, py, pz);
       if (!q.inView) continue;
@@ -172,6 +233,7 @@ void runModel(int density, int classification, SimdIsa isa) {
       CellData& cell = cells[c];
       cell = randomCell(rng, rangeMin - 0.3f, rangeMax + 0.3f);
       if (c == 7) cell.scalar[2] = std::numeric_limits<float>::quiet_NaN();
+      if (classification == kPre) colourCorners(rng, frame.tf, c, cell);
       const float maxOpacity = cellMaxOpacity(cell, frame.tf, classification);
       if (density == kPaperDensity) {
         cell.bound = maxOpacity;
@@ -211,6 +273,7 @@ void runModel(int density, int classification, SimdIsa isa) {
   EXPECT_GT(m.inView, 0u);
   if (density == kPaperDensity) EXPECT_LT(m.inView, m.emitted);
   if (density == kOpacityDensity) EXPECT_GT(m.logarithm, 20u);
+  if (classification == kPre) EXPECT_GT(m.boundary, 10000u);
 }
 
 /// Every batched sampler this CPU can run, each called explicitly: the
@@ -231,6 +294,12 @@ TEST_P(CpuSimdSampler, OpacityDensityMatchesScalar) {
 TEST_P(CpuSimdSampler, PixelClassificationMatchesScalar) {
   runModel(kOpacityDensity, kPixel, GetParam());
 }
+TEST_P(CpuSimdSampler, PreClassificationPaperDensityMatchesScalar) {
+  runModel(kPaperDensity, kPre, GetParam());
+}
+TEST_P(CpuSimdSampler, PreClassificationOpacityDensityMatchesScalar) {
+  runModel(kOpacityDensity, kPre, GetParam());
+}
 
 INSTANTIATE_TEST_SUITE_P(CpuSimd, CpuSimdSampler,
                          ::testing::Values(SimdIsa::kAvx512, SimdIsa::kAvx2),
@@ -238,18 +307,9 @@ INSTANTIATE_TEST_SUITE_P(CpuSimd, CpuSimdSampler,
                            return isaName(info.param);
                          });
 
-TEST(CpuSimd, PreClassificationStaysScalar) {
-  EXPECT_EQ(simdBatchSampler(kPre, kPaperDensity), nullptr);
-  EXPECT_EQ(simdBatchSampler(kPre, kOpacityDensity), nullptr);
-  for (const SimdIsa isa : {SimdIsa::kScalar, SimdIsa::kAvx2, SimdIsa::kAvx512}) {
-    EXPECT_EQ(batchSamplerFor(isa, kPre, kPaperDensity), nullptr) << isaName(isa);
-    EXPECT_EQ(batchSamplerFor(isa, kPre, kOpacityDensity), nullptr) << isaName(isa);
-  }
-}
-
 TEST(CpuSimd, ScalarHasNoBatchedSampler) {
   EXPECT_TRUE(cpuRunsSimdIsa(SimdIsa::kScalar));
-  for (const int classification : {kPost, kPixel})
+  for (const int classification : {kPost, kPre, kPixel})
     for (const int density : {kPaperDensity, kOpacityDensity})
       EXPECT_EQ(batchSamplerFor(SimdIsa::kScalar, classification, density), nullptr);
 }
@@ -264,7 +324,7 @@ TEST(CpuSimdDispatch, PicksTheWidestIsaTheCpuHas) {
 TEST(CpuSimdDispatch, UsesThisCpusFeatures) {
   const SimdIsa chosen =
       chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2));
-  for (const int classification : {kPost, kPixel})
+  for (const int classification : {kPost, kPre, kPixel})
     for (const int density : {kPaperDensity, kOpacityDensity})
       EXPECT_EQ(simdBatchSampler(classification, density),
                 batchSamplerFor(chosen, classification, density))
@@ -272,6 +332,7 @@ TEST(CpuSimdDispatch, UsesThisCpusFeatures) {
   if (cpuRunsSimdIsa(SimdIsa::kAvx512)) {
     EXPECT_EQ(chosen, SimdIsa::kAvx512);
     EXPECT_NE(simdBatchSampler(kPost, kPaperDensity), nullptr);
+    EXPECT_NE(simdBatchSampler(kPre, kPaperDensity), nullptr);
   }
 }
 

@@ -212,11 +212,11 @@ class CpuBackend final : public Backend {
       if (batched != nullptr) {
         // Candidates of consecutive cells share batches.
         std::uint64_t k = g - first[c];
-        int slot = slots.add(cell, static_cast<std::uint64_t>(c));
+        int slot = slots.add(cell, static_cast<std::uint64_t>(c), Classification);
         while (k < last) {
           if (lanes.count == kSimdLanes) {
             flush();
-            slot = slots.add(cell, static_cast<std::uint64_t>(c));
+            slot = slots.add(cell, static_cast<std::uint64_t>(c), Classification);
           }
           const std::uint64_t n = std::min<std::uint64_t>(
               last - k, static_cast<std::uint64_t>(kSimdLanes - lanes.count));

@@ -81,6 +81,73 @@ PBVR_AVX512 inline void perLane(__m512i slot, const float table[4][kSimdLanes], 
     out[corner] = _mm512_permutexvar_ps(slot, _mm512_load_ps(table[corner]));
 }
 
+/// weigh(w, each lane's cell's corners in a per-slot table).
+PBVR_AVX512 inline __m512 weighPerLane(__m512i slot, const __m512 w[4],
+                                       const float table[4][kSimdLanes]) {
+  __m512 corner[4];
+  perLane(slot, table, corner);
+  return weigh16(w, corner);
+}
+
+/// `v > 0 ? v : 0`, then `v < high ? v : high`: lookupTf's and packRgb8's
+/// clamp, NaN to 0.
+PBVR_AVX512 inline __m512 clampBelow(__m512 v, __m512 high) {
+  const __m512 zero = _mm512_setzero_ps();
+  v = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, zero, _CMP_GT_OQ), zero, v);
+  return _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, high, _CMP_LT_OQ), high, v);
+}
+
+/// lookupTf(tf, scalar).a: the two entries' opacities gathered.
+PBVR_AVX512 inline __m512 tfOpacity(const TfView& tf, __m512 scalar) {
+  __m512 x =
+      _mm512_mul_ps(_mm512_sub_ps(scalar, _mm512_set1_ps(tf.rangeMin)), _mm512_set1_ps(tf.scale));
+  x = clampBelow(x, _mm512_set1_ps(static_cast<float>(tf.size - 1)));
+  const __m512i entry = _mm512_min_epi32(_mm512_cvttps_epi32(x), _mm512_set1_epi32(tf.size - 2));
+  const __m512 fraction = _mm512_sub_ps(x, _mm512_cvtepi32_ps(entry));
+  const __m512i alphaSlot = _mm512_add_epi32(_mm512_slli_epi32(entry, 2), _mm512_set1_epi32(3));
+  const float* table = &tf.table[0].r;
+  const __m512 alphaA = _mm512_i32gather_ps(alphaSlot, table, 4);
+  const __m512 alphaB =
+      _mm512_i32gather_ps(_mm512_add_epi32(alphaSlot, _mm512_set1_epi32(4)), table, 4);
+  return _mm512_add_ps(alphaA, _mm512_mul_ps(fraction, _mm512_sub_ps(alphaB, alphaA)));
+}
+
+/// packRgb8's channel: clamped to [0, 1], then v * 255 + 0.5 (a multiply and
+/// an add, each rounded) truncated; below 2^31, so the signed conversion is
+/// the unsigned one.
+PBVR_AVX512 inline __m512i channel8(__m512 v) {
+  v = clampBelow(v, _mm512_set1_ps(1.0f));
+  return _mm512_cvttps_epi32(
+      _mm512_add_ps(_mm512_mul_ps(v, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f)));
+}
+
+/// A candidate's opacity, and its key's payload.
+struct Shading {
+  __m512 alpha;
+  __m512i payload;
+};
+
+/// Pre-classification: the corners' RGBA interpolated, alpha = weigh(w,
+/// opacity) and the payload packRgb8(weigh(w, red), weigh(w, green),
+/// weigh(w, blue)). Post (and pixel): the TF's opacity at the interpolated
+/// scalar, whose bits are the payload (the colour is looked up when
+/// superimposing).
+template <int Classification>
+PBVR_AVX512 inline Shading shade(const CellSlots& cells, __m512i slot, const __m512 w[4],
+                                 const TfView& tf) {
+  if constexpr (Classification == kPre) {
+    const __m512i red = channel8(weighPerLane(slot, w, cells.color[0]));
+    const __m512i green = channel8(weighPerLane(slot, w, cells.color[1]));
+    const __m512i blue = channel8(weighPerLane(slot, w, cells.color[2]));
+    return {weighPerLane(slot, w, cells.color[3]),
+            _mm512_or_si512(_mm512_or_si512(red, _mm512_slli_epi32(green, 8)),
+                            _mm512_slli_epi32(blue, 16))};
+  } else {
+    const __m512 scalar = weighPerLane(slot, w, cells.scalar);
+    return {tfOpacity(tf, scalar), _mm512_castps_si512(scalar)};
+  }
+}
+
 /// The low (or high) 32-bit words of 16 64-bit values.
 PBVR_AVX512 inline __m512i words(const std::uint64_t* values, __mmask16 lanes, bool high) {
   __m512i a = _mm512_maskz_loadu_epi64(static_cast<__mmask8>(lanes), values);
@@ -109,11 +176,11 @@ PBVR_AVX512 inline __m256i half(__m512i v, int which) {
   return which == 0 ? _mm512_castsi512_si256(v) : _mm512_extracti64x4_epi64(v, 1);
 }
 
-template <int Density>
+/// Classification: kPost (also pixel-classification's sampler) or kPre.
+template <int Classification, int Density>
 PBVR_AVX512 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes,
                              const ParticleFrame& frame, LaneResults& out) {
   const ProjectionView& v = frame.projection;
-  const TfView& tf = frame.tf;
   const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps();
   const __mmask16 valid = static_cast<__mmask16>((1u << lanes.count) - 1u);
   const __m512i slot = _mm512_maskz_loadu_epi32(valid, lanes.slot);
@@ -143,34 +210,13 @@ PBVR_AVX512 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes
   __m512 u2 = _mm512_mask_sub_ps(u, foldB, stu, one);
   u2 = _mm512_mask_sub_ps(u2, foldA, _mm512_sub_ps(one, s), t);
   const __m512 w[4] = {_mm512_sub_ps(_mm512_sub_ps(_mm512_sub_ps(one, s2), t2), u2), s2, t2, u2};
-  __m512 corner[4];
-  perLane(slot, cells.scalar, corner);
-  const __m512 scalar = weigh16(w, corner);
-
-  // lookupTf(...).a.
-  const float last = static_cast<float>(tf.size - 1);
-  __m512 x =
-      _mm512_mul_ps(_mm512_sub_ps(scalar, _mm512_set1_ps(tf.rangeMin)), _mm512_set1_ps(tf.scale));
-  x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(x, zero, _CMP_GT_OQ), zero, x);
-  x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(x, _mm512_set1_ps(last), _CMP_LT_OQ),
-                           _mm512_set1_ps(last), x);
-  const __m512i entry = _mm512_min_epi32(_mm512_cvttps_epi32(x), _mm512_set1_epi32(tf.size - 2));
-  const __m512 fraction = _mm512_sub_ps(x, _mm512_cvtepi32_ps(entry));
-  const __m512i alphaSlot = _mm512_add_epi32(_mm512_slli_epi32(entry, 2), _mm512_set1_epi32(3));
-  const float* table = &tf.table[0].r;
-  const __m512 alphaA = _mm512_i32gather_ps(alphaSlot, table, 4);
-  const __m512 alphaB =
-      _mm512_i32gather_ps(_mm512_add_epi32(alphaSlot, _mm512_set1_epi32(4)), table, 4);
-  const __m512 alpha =
-      _mm512_add_ps(alphaA, _mm512_mul_ps(fraction, _mm512_sub_ps(alphaB, alphaA)));
+  const Shading shading = shade<Classification>(cells, slot, w, frame.tf);
+  const __m512 alpha = shading.alpha;
 
   const __m512 uTest = unitOpen(r[3]);
-  perLane(slot, cells.x, corner);
-  const __m512 px = weigh16(w, corner);
-  perLane(slot, cells.y, corner);
-  const __m512 py = weigh16(w, corner);
-  perLane(slot, cells.z, corner);
-  const __m512 pz = weigh16(w, corner);
+  const __m512 px = weighPerLane(slot, w, cells.x);
+  const __m512 py = weighPerLane(slot, w, cells.y);
+  const __m512 pz = weighPerLane(slot, w, cells.z);
 
   // projectPoint.
   const __m512 dx = _mm512_sub_ps(px, _mm512_set1_ps(v.eye[0]));
@@ -255,9 +301,9 @@ PBVR_AVX512 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes
   out.inView = inView;
   if (inView == 0) return;
 
-  // makeKey(depth, floatBits(scalar)) and y * widthSub + x, 8 lanes at a time.
+  // makeKey(depth, payload) and y * widthSub + x, 8 lanes at a time.
   const __m512i depthBits = _mm512_castps_si512(depth);
-  const __m512i payload = _mm512_castps_si512(scalar);
+  const __m512i payload = shading.payload;
   const __m512i width = _mm512_set1_epi64(v.widthSub);
   for (int h = 0; h < 2; ++h) {
     const __m512i key =
@@ -276,8 +322,11 @@ PBVR_AVX512 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes
 
 BatchSampler avx512BatchSampler(int classification, int density) {
 #if defined(PBVR_SIMD_X86)
-  if (classification == kPre) return nullptr;
-  return density == kOpacityDensity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
+  // [pre-classification][opacity density]; pixel-classification samples as post does.
+  static constexpr BatchSampler kSamplers[2][2] = {
+      {&sampleBatch<kPost, kPaperDensity>, &sampleBatch<kPost, kOpacityDensity>},
+      {&sampleBatch<kPre, kPaperDensity>, &sampleBatch<kPre, kOpacityDensity>}};
+  return kSamplers[classification == kPre][density == kOpacityDensity];
 #else
   (void)classification;
   (void)density;

@@ -12,12 +12,14 @@
 // multiply-add would round differently from the scalar code and from the CUDA
 // backend.
 //
-// Covers post- and pixel-classification (they sample alike) in both density
-// models; pre-classification stays on the scalar path. Chosen at run time:
-// AVX-512 (simd_sampling.cpp) where the CPU has it, else AVX2 as two halves of
-// 8 lanes (simd_sampling_avx2.cpp: many AMD and older Intel CPUs have no
-// AVX-512), else the scalar code (simd_dispatch.cpp chooses). The library still runs on any x86-64
-// CPU, and builds elsewhere.
+// Covers every classification in both density models: post- and
+// pixel-classification sample alike (the TF's opacity at the interpolated
+// scalar, whose bits are the payload); pre-classification interpolates the
+// corners' RGBA instead and packs the colour as packRgb8 does. Chosen at run
+// time: AVX-512 (simd_sampling.cpp) where the CPU has it, else AVX2 as two
+// halves of 8 lanes (simd_sampling_avx2.cpp: many AMD and older Intel CPUs
+// have no AVX-512), else the scalar code (simd_dispatch.cpp chooses). The
+// library still runs on any x86-64 CPU, and builds elsewhere.
 #pragma once
 
 #include <cstdint>
@@ -34,18 +36,28 @@ inline constexpr int kSimdLanes = 16;
 /// most cells have fewer than 16.
 struct alignas(64) CellSlots {
   float x[4][kSimdLanes], y[4][kSimdLanes], z[4][kSimdLanes], scalar[4][kSimdLanes];
+  /// Pre-classification only: the corners' RGBA, color[channel r, g, b, a][corner][slot].
+  float color[4][4][kSimdLanes];
   double bound[kSimdLanes];          // CellData::bound
   std::uint64_t cellId[kSimdLanes];  // global cell id
   int count = 0;                     // slots in use
 
-  /// Stores `cell` in the next slot and returns that slot.
-  int add(const CellData& cell, std::uint64_t id) {
+  /// Stores `cell` in the next slot and returns that slot. Its colours only
+  /// under pre-classification, the one mode that reads them: the others do
+  /// not pay for copying them.
+  int add(const CellData& cell, std::uint64_t id, int classification) {
     const int slot = count++;
     for (int corner = 0; corner < 4; ++corner) {
       x[corner][slot] = cell.x[corner];
       y[corner][slot] = cell.y[corner];
       z[corner][slot] = cell.z[corner];
       scalar[corner][slot] = cell.scalar[corner];
+      if (classification == kPre) {
+        color[0][corner][slot] = cell.color[corner].r;
+        color[1][corner][slot] = cell.color[corner].g;
+        color[2][corner][slot] = cell.color[corner].b;
+        color[3][corner][slot] = cell.color[corner].a;
+      }
     }
     bound[slot] = cell.bound;
     cellId[slot] = id;
@@ -86,20 +98,20 @@ SimdIsa chooseSimdIsa(bool hasAvx512f, bool hasAvx2);
 /// __builtin_cpu_supports checks).
 bool cpuRunsSimdIsa(SimdIsa isa);
 
-/// The batched sampler of `isa` for a mode, or null for kScalar, for
-/// pre-classification and where the build has no code for `isa`. The caller
-/// checks cpuRunsSimdIsa(isa) first: the tests call each one explicitly.
+/// The batched sampler of `isa` for a mode, or null for kScalar and where the
+/// build has no code for `isa`. The caller checks cpuRunsSimdIsa(isa) first:
+/// the tests call each one explicitly.
 BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density);
 
 /// The AVX-512 (simd_sampling.cpp) and AVX2 (simd_sampling_avx2.cpp) samplers
-/// of a mode, for batchSamplerFor (simd_dispatch.cpp); null for
-/// pre-classification and in a build not for x86-64.
+/// of a mode, for batchSamplerFor (simd_dispatch.cpp); null in a build not
+/// for x86-64.
 BatchSampler avx512BatchSampler(int classification, int density);
 BatchSampler avx2BatchSampler(int classification, int density);
 
 /// The batched sampler for a mode on this CPU: that of chooseSimdIsa(its
-/// features), or null where there is none (none for that ISA, a build not for
-/// x86-64, or pre-classification): then use sampleParticle.
+/// features), or null where there is none (none for that ISA, or a build not
+/// for x86-64): then use sampleParticle.
 BatchSampler simdBatchSampler(int classification, int density);
 
 }  // namespace pbvr::detail

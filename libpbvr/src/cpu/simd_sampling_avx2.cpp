@@ -109,6 +109,73 @@ PBVR_AVX2 inline void perLane(const SlotIndex& slot, const float table[4][kSimdL
   for (int corner = 0; corner < 4; ++corner) out[corner] = perSlot(slot, table[corner]);
 }
 
+/// weigh(w, each lane's cell's corners in a per-slot table).
+PBVR_AVX2 inline __m256 weighPerLane(const SlotIndex& slot, const __m256 w[4],
+                                     const float table[4][kSimdLanes]) {
+  __m256 corner[4];
+  perLane(slot, table, corner);
+  return weigh8(w, corner);
+}
+
+/// `v > 0 ? v : 0`, then `v < high ? v : high`: lookupTf's and packRgb8's
+/// clamp, NaN to 0.
+PBVR_AVX2 inline __m256 clampBelow(__m256 v, __m256 high) {
+  const __m256 zero = _mm256_setzero_ps();
+  v = select(_mm256_cmp_ps(v, zero, _CMP_GT_OQ), v, zero);
+  return select(_mm256_cmp_ps(v, high, _CMP_LT_OQ), v, high);
+}
+
+/// lookupTf(tf, scalar).a: the two entries' opacities gathered.
+PBVR_AVX2 inline __m256 tfOpacity(const TfView& tf, __m256 scalar) {
+  __m256 x =
+      _mm256_mul_ps(_mm256_sub_ps(scalar, _mm256_set1_ps(tf.rangeMin)), _mm256_set1_ps(tf.scale));
+  x = clampBelow(x, _mm256_set1_ps(static_cast<float>(tf.size - 1)));
+  const __m256i entry = _mm256_min_epi32(_mm256_cvttps_epi32(x), _mm256_set1_epi32(tf.size - 2));
+  const __m256 fraction = _mm256_sub_ps(x, _mm256_cvtepi32_ps(entry));
+  const __m256i alphaSlot = _mm256_add_epi32(_mm256_slli_epi32(entry, 2), _mm256_set1_epi32(3));
+  const float* table = &tf.table[0].r;
+  const __m256 alphaA = _mm256_i32gather_ps(table, alphaSlot, 4);
+  const __m256 alphaB =
+      _mm256_i32gather_ps(table, _mm256_add_epi32(alphaSlot, _mm256_set1_epi32(4)), 4);
+  return _mm256_add_ps(alphaA, _mm256_mul_ps(fraction, _mm256_sub_ps(alphaB, alphaA)));
+}
+
+/// packRgb8's channel: clamped to [0, 1], then v * 255 + 0.5 (a multiply and
+/// an add, each rounded) truncated; below 2^31, so the signed conversion is
+/// the unsigned one.
+PBVR_AVX2 inline __m256i channel8(__m256 v) {
+  v = clampBelow(v, _mm256_set1_ps(1.0f));
+  return _mm256_cvttps_epi32(
+      _mm256_add_ps(_mm256_mul_ps(v, _mm256_set1_ps(255.0f)), _mm256_set1_ps(0.5f)));
+}
+
+/// A candidate's opacity, and its key's payload.
+struct Shading {
+  __m256 alpha;
+  __m256i payload;
+};
+
+/// Pre-classification: the corners' RGBA interpolated, alpha = weigh(w,
+/// opacity) and the payload packRgb8(weigh(w, red), weigh(w, green),
+/// weigh(w, blue)). Post (and pixel): the TF's opacity at the interpolated
+/// scalar, whose bits are the payload (the colour is looked up when
+/// superimposing).
+template <int Classification>
+PBVR_AVX2 inline Shading shade(const CellSlots& cells, const SlotIndex& slot, const __m256 w[4],
+                               const TfView& tf) {
+  if constexpr (Classification == kPre) {
+    const __m256i red = channel8(weighPerLane(slot, w, cells.color[0]));
+    const __m256i green = channel8(weighPerLane(slot, w, cells.color[1]));
+    const __m256i blue = channel8(weighPerLane(slot, w, cells.color[2]));
+    return {weighPerLane(slot, w, cells.color[3]),
+            _mm256_or_si256(_mm256_or_si256(red, _mm256_slli_epi32(green, 8)),
+                            _mm256_slli_epi32(blue, 16))};
+  } else {
+    const __m256 scalar = weighPerLane(slot, w, cells.scalar);
+    return {tfOpacity(tf, scalar), _mm256_castps_si256(scalar)};
+  }
+}
+
 /// The low (or high) 32-bit words of 8 64-bit values, in order.
 PBVR_AVX2 inline __m256i words(__m256i values0to3, __m256i values4to7, bool high) {
   // Per 128-bit half: words of a0 a1 b0 b1 | a2 a3 b2 b3; then 64-bit pairs reordered.
@@ -140,12 +207,12 @@ struct HalfMasks {
   unsigned emitted, inView;
 };
 
-/// Lanes [first, first + 8) of the batch; first is 0 or 8.
-template <int Density>
+/// Lanes [first, first + 8) of the batch; first is 0 or 8. Classification:
+/// kPost (also pixel-classification's sampler) or kPre.
+template <int Classification, int Density>
 PBVR_AVX2 HalfMasks sampleHalf(const CellSlots& cells, const CandidateLanes& lanes,
                                const ParticleFrame& frame, int first, LaneResults& out) {
   const ProjectionView& v = frame.projection;
-  const TfView& tf = frame.tf;
   const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256i validLanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(lanes.count - first), lane);
@@ -193,33 +260,13 @@ PBVR_AVX2 HalfMasks sampleHalf(const CellSlots& cells, const CandidateLanes& lan
   __m256 u2 = select(foldB, _mm256_sub_ps(stu, one), u);
   u2 = select(foldA, _mm256_sub_ps(_mm256_sub_ps(one, s), t), u2);
   const __m256 w[4] = {_mm256_sub_ps(_mm256_sub_ps(_mm256_sub_ps(one, s2), t2), u2), s2, t2, u2};
-  __m256 corner[4];
-  perLane(slot, cells.scalar, corner);
-  const __m256 scalar = weigh8(w, corner);
-
-  // lookupTf(...).a.
-  const __m256 last = _mm256_set1_ps(static_cast<float>(tf.size - 1));
-  __m256 x =
-      _mm256_mul_ps(_mm256_sub_ps(scalar, _mm256_set1_ps(tf.rangeMin)), _mm256_set1_ps(tf.scale));
-  x = select(_mm256_cmp_ps(x, zero, _CMP_GT_OQ), x, zero);
-  x = select(_mm256_cmp_ps(x, last, _CMP_LT_OQ), x, last);
-  const __m256i entry = _mm256_min_epi32(_mm256_cvttps_epi32(x), _mm256_set1_epi32(tf.size - 2));
-  const __m256 fraction = _mm256_sub_ps(x, _mm256_cvtepi32_ps(entry));
-  const __m256i alphaSlot = _mm256_add_epi32(_mm256_slli_epi32(entry, 2), _mm256_set1_epi32(3));
-  const float* table = &tf.table[0].r;
-  const __m256 alphaA = _mm256_i32gather_ps(table, alphaSlot, 4);
-  const __m256 alphaB =
-      _mm256_i32gather_ps(table, _mm256_add_epi32(alphaSlot, _mm256_set1_epi32(4)), 4);
-  const __m256 alpha =
-      _mm256_add_ps(alphaA, _mm256_mul_ps(fraction, _mm256_sub_ps(alphaB, alphaA)));
+  const Shading shading = shade<Classification>(cells, slot, w, frame.tf);
+  const __m256 alpha = shading.alpha;
 
   const __m256 uTest = unitOpen(r[3]);
-  perLane(slot, cells.x, corner);
-  const __m256 px = weigh8(w, corner);
-  perLane(slot, cells.y, corner);
-  const __m256 py = weigh8(w, corner);
-  perLane(slot, cells.z, corner);
-  const __m256 pz = weigh8(w, corner);
+  const __m256 px = weighPerLane(slot, w, cells.x);
+  const __m256 py = weighPerLane(slot, w, cells.y);
+  const __m256 pz = weighPerLane(slot, w, cells.z);
 
   // projectPoint.
   const __m256 dx = _mm256_sub_ps(px, _mm256_set1_ps(v.eye[0]));
@@ -304,9 +351,9 @@ PBVR_AVX2 HalfMasks sampleHalf(const CellSlots& cells, const CandidateLanes& lan
   }
   if (inView == 0) return {emitted, inView};
 
-  // makeKey(depth, floatBits(scalar)) and y * widthSub + x, 4 lanes at a time.
+  // makeKey(depth, payload) and y * widthSub + x, 4 lanes at a time.
   const __m256i depthBits = _mm256_castps_si256(depth);
-  const __m256i payload = _mm256_castps_si256(scalar);
+  const __m256i payload = shading.payload;
   const __m256i width = _mm256_set1_epi64x(v.widthSub);
   for (int q = 0; q < 2; ++q) {
     const __m256i key =
@@ -321,12 +368,13 @@ PBVR_AVX2 HalfMasks sampleHalf(const CellSlots& cells, const CandidateLanes& lan
   return {emitted, inView};
 }
 
-template <int Density>
+template <int Classification, int Density>
 PBVR_AVX2 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes,
                            const ParticleFrame& frame, LaneResults& out) {
-  HalfMasks masks = sampleHalf<Density>(cells, lanes, frame, 0, out);
+  HalfMasks masks = sampleHalf<Classification, Density>(cells, lanes, frame, 0, out);
   if (lanes.count > kHalfLanes) {
-    const HalfMasks upper = sampleHalf<Density>(cells, lanes, frame, kHalfLanes, out);
+    const HalfMasks upper =
+        sampleHalf<Classification, Density>(cells, lanes, frame, kHalfLanes, out);
     masks.emitted |= upper.emitted << kHalfLanes;
     masks.inView |= upper.inView << kHalfLanes;
   }
@@ -339,8 +387,11 @@ PBVR_AVX2 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes,
 
 BatchSampler avx2BatchSampler(int classification, int density) {
 #if defined(PBVR_SIMD_X86)
-  if (classification == kPre) return nullptr;
-  return density == kOpacityDensity ? &sampleBatch<kOpacityDensity> : &sampleBatch<kPaperDensity>;
+  // [pre-classification][opacity density]; pixel-classification samples as post does.
+  static constexpr BatchSampler kSamplers[2][2] = {
+      {&sampleBatch<kPost, kPaperDensity>, &sampleBatch<kPost, kOpacityDensity>},
+      {&sampleBatch<kPre, kPaperDensity>, &sampleBatch<kPre, kOpacityDensity>}};
+  return kSamplers[classification == kPre][density == kOpacityDensity];
 #else
   (void)classification;
   (void)density;
