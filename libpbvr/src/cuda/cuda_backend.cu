@@ -3,17 +3,19 @@
 // Thread mapping for particle generation: each thread takes a run of
 // kCandidatesPerThread consecutive candidates of the frame, in a persistent
 // grid-stride loop, finds the cell of its first by binary search in the
-// prefix sum of the per-cell counts, and walks on through the cells its run
-// covers, loading each cell's corners once. One thread per cell would leave
-// a warp waiting for its largest cell (real meshes have cell volumes, hence
-// counts, spread over orders of magnitude), and one thread per candidate
-// loads the corners once per candidate; runs of equal length give every
-// thread the same work and load a cell once per run. The lanes of a warp
-// step through their runs in lockstep, so only the (rare) cell changes and
-// the emitted candidates' projection diverge.
+// prefix sum of the counts of the cells that have candidates (compacted with
+// the budget, so that cells the TF leaves empty cost nothing), and walks on
+// through the cells its run covers, loading each cell's corners once. One thread per cell would
+// leave a warp waiting for its largest cell (real meshes have cell volumes, hence counts, spread
+// over orders of magnitude), and one thread per candidate loads the corners once per candidate;
+// runs of equal length give every thread the same work and load a cell once per run. The lanes of a
+// warp step through their runs in lockstep, so only the (rare) cell changes and the emitted
+// candidates' projection diverge.
 #include <cuda_runtime.h>
 
+#include <thrust/iterator/counting_iterator.h>
 #include <cub/device/device_scan.cuh>
+#include <cub/device/device_select.cuh>
 
 #include <chrono>
 #include <string>
@@ -87,9 +89,9 @@ __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t poin
     color[p] = classifyVertex(tf, scalar[p]);
 }
 
-/// offsets[c] = first candidate of cell c; offsets[cells] = total. Returns the
-/// largest c in [lo, hi] with offsets[c] <= candidate: the (non-empty) cell
-/// that holds it.
+/// offsets[k] = first candidate of the k-th cell with candidates; offsets[n] =
+/// total. Returns the largest k in [lo, hi] with offsets[k] <= candidate: the
+/// cell that holds it.
 __device__ std::int64_t findCell(const std::uint64_t* offsets, std::int64_t lo, std::int64_t hi,
                                  std::uint64_t candidate) {
   while (lo < hi) {
@@ -102,6 +104,24 @@ __device__ std::int64_t findCell(const std::uint64_t* offsets, std::int64_t lo, 
   return lo;
 }
 
+/// Cells with candidates ("live" cells), for cub::DeviceSelect: generation
+/// walks only these.
+struct HasCandidates {
+  const std::uint64_t* counts;
+  __device__ bool operator()(std::int64_t cell) const { return counts[cell] > 0; }
+};
+
+/// liveOffsets[k] = first candidate of the k-th cell with candidates, and
+/// liveOffsets[n] = the total (offsets has one entry per cell + 1).
+__global__ void liveOffsetsKernel(const std::int64_t* liveCells, const std::int64_t* liveCount,
+                                  const std::uint64_t* offsets, std::int64_t cells,
+                                  std::uint64_t* liveOffsets) {
+  const std::int64_t n = *liveCount;
+  for (std::int64_t k = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; k <= n;
+       k += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
+    liveOffsets[k] = k < n ? offsets[liveCells[k]] : offsets[cells];
+}
+
 __device__ void addWarpSum(unsigned long long value, unsigned long long* target) {
   for (int offset = 16; offset > 0; offset /= 2)
     value += __shfl_down_sync(0xffffffffu, value, offset);
@@ -112,8 +132,9 @@ __device__ void addWarpSum(unsigned long long value, unsigned long long* target)
 /// One instance per mode, as on the CPU: the mode branches fold away.
 template <int Classification, int Density>
 __global__ void __launch_bounds__(kBlock)
-    generateKernel(SceneView scene, ParticleFrame frame, const std::uint64_t* offsets,
-                   std::uint64_t* keys, unsigned long long* counters) {
+    generateKernel(SceneView scene, ParticleFrame frame, const std::int64_t* liveCells,
+                   const std::uint64_t* offsets, const std::int64_t* liveCount, std::uint64_t* keys,
+                   unsigned long long* counters) {
   frame.classification = Classification;
   frame.density = Density;
   // The TF is read by every candidate: from shared memory, not through L1.
@@ -122,7 +143,8 @@ __global__ void __launch_bounds__(kBlock)
     for (int i = threadIdx.x; i < frame.tf.size; i += blockDim.x) sharedTf[i] = frame.tf.table[i];
     frame.tf.table = sharedTf;
   }
-  const std::uint64_t total = offsets[scene.cellCount];
+  const std::int64_t lives = *liveCount;  // cells with candidates
+  const std::uint64_t total = offsets[lives];
   const std::uint64_t span = static_cast<std::uint64_t>(blockDim.x) * kCandidatesPerThread;
   unsigned long long emitted = 0, projected = 0, culled = 0;
   // A block's step covers few cells: two threads find the cells of its first
@@ -131,28 +153,23 @@ __global__ void __launch_bounds__(kBlock)
   for (std::uint64_t base = blockIdx.x * span; base < total; base += gridDim.x * span) {
     if (threadIdx.x < 2) {
       const std::uint64_t last = (base + span < total ? base + span : total) - 1;
-      blockCells[threadIdx.x] =
-          findCell(offsets, 0, scene.cellCount - 1, threadIdx.x == 0 ? base : last);
+      blockCells[threadIdx.x] = findCell(offsets, 0, lives - 1, threadIdx.x == 0 ? base : last);
     }
     __syncthreads();  // also orders the shared TF before its first use
     std::uint64_t g = base + threadIdx.x * static_cast<std::uint64_t>(kCandidatesPerThread);
     const std::uint64_t end = g + kCandidatesPerThread < total ? g + kCandidatesPerThread : total;
     if (g < end) {
-      std::int64_t cell = findCell(offsets, blockCells[0], blockCells[1], g);
-      std::uint64_t cellStart = offsets[cell], cellEnd = offsets[cell + 1];
+      std::int64_t live = findCell(offsets, blockCells[0], blockCells[1], g);
+      std::int64_t cell = liveCells[live];
+      std::uint64_t cellStart = offsets[live], cellEnd = offsets[live + 1];
       CellData data = loadCell(scene, cell, Classification);
       bool skip = cellCulled(data, frame);
       while (g < end) {
         if (g >= cellEnd) {  // on to the next cell with candidates
-          ++cell;
-          cellEnd = offsets[cell + 1];
-          // Cells the TF makes transparent have none and can come in long
-          // runs: past an empty cell, search instead of stepping.
-          if (cellEnd <= g) {
-            cell = findCell(offsets, cell + 1, blockCells[1], g);
-            cellEnd = offsets[cell + 1];
-          }
-          cellStart = offsets[cell];
+          ++live;
+          cell = liveCells[live];
+          cellStart = cellEnd;
+          cellEnd = offsets[live + 1];
           data = loadCell(scene, cell, Classification);
           skip = cellCulled(data, frame);
         }
@@ -180,8 +197,8 @@ __global__ void __launch_bounds__(kBlock)
   addWarpSum(culled, &counters[2]);
 }
 
-using GenerateKernel = void (*)(SceneView, ParticleFrame, const std::uint64_t*, std::uint64_t*,
-                                unsigned long long*);
+using GenerateKernel = void (*)(SceneView, ParticleFrame, const std::int64_t*, const std::uint64_t*,
+                                const std::int64_t*, std::uint64_t*, unsigned long long*);
 constexpr GenerateKernel kGenerateKernels[3][2] = {
     {generateKernel<kPost, kPaperDensity>, generateKernel<kPost, kOpacityDensity>},
     {generateKernel<kPre, kPaperDensity>, generateKernel<kPre, kOpacityDensity>},
@@ -320,6 +337,13 @@ class CudaBackend final : public Backend {
       std::size_t scanBytes = scanBytes_;
       PBVR_CUDA_CHECK(cub::DeviceScan::InclusiveSum(scanTemp_.data(), scanBytes, counts_.data(),
                                                     offsets_.data() + 1, cells, stream_));
+      std::size_t selectBytes = scanBytes_;
+      PBVR_CUDA_CHECK(cub::DeviceSelect::If(
+          scanTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
+          liveCells_.data(), liveCount_.data(), cells, HasCandidates{counts_.data()}, stream_));
+      liveOffsetsKernel<<<gridCells, kBlock, 0, stream_>>>(
+          liveCells_.data(), liveCount_.data(), offsets_.data(), cells, liveOffsets_.data());
+      PBVR_CUDA_CHECK(cudaGetLastError());
     }
     mark("scan");
 
@@ -333,7 +357,8 @@ class CudaBackend final : public Backend {
     kGenerateKernels
         [plan.classification]
         [plan.density]<<<generateBlocks_[plan.classification][plan.density], kBlock, 0, stream_>>>(
-            view, particleFrame, offsets_.data(), keys_.data(), counters_.data());
+            view, particleFrame, liveCells_.data(), liveOffsets_.data(), liveCount_.data(),
+            keys_.data(), counters_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("generate");
 
@@ -423,12 +448,18 @@ class CudaBackend final : public Backend {
     const auto cells = static_cast<std::size_t>(scene.cellCount());
     const auto points = static_cast<std::size_t>(scene.pointCount());
     const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
-    std::size_t scanBytes = 0;
+    std::size_t scanBytes = 0, selectBytes = 0;
     PBVR_CUDA_CHECK(
         cub::DeviceScan::InclusiveSum(nullptr, scanBytes, static_cast<std::uint64_t*>(nullptr),
                                       static_cast<std::uint64_t*>(nullptr), scene.cellCount()));
+    PBVR_CUDA_CHECK(cub::DeviceSelect::If(
+        nullptr, selectBytes, thrust::counting_iterator<std::int64_t>(0),
+        static_cast<std::int64_t*>(nullptr), static_cast<std::int64_t*>(nullptr), scene.cellCount(),
+        HasCandidates{nullptr}));
+    scanBytes = std::max(scanBytes, selectBytes);  // one temporary serves both
     const std::size_t keyBytes = keys_.growthBytes(plan.subpixelCount());
     std::size_t needed = keyBytes + counts_.growthBytes(cells) + offsets_.growthBytes(cells + 1) +
+                         liveCells_.growthBytes(cells) + liveOffsets_.growthBytes(cells + 1) +
                          scanTemp_.growthBytes(scanBytes) + image_.growthBytes(pixels) +
                          (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
                          (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
@@ -450,6 +481,9 @@ class CudaBackend final : public Backend {
     keys_.reserve(plan.subpixelCount());
     counts_.reserve(cells);
     offsets_.reserve(cells + 1);
+    liveCells_.reserve(cells);
+    liveOffsets_.reserve(cells + 1);
+    liveCount_.reserve(1);
     scanTemp_.reserve(scanBytes);
     scanBytes_ = scanBytes;
     image_.reserve(pixels);
@@ -483,6 +517,9 @@ class CudaBackend final : public Backend {
   DeviceBuffer<double> volume_, cellBound_;
   DeviceBuffer<Rgba> tf_, vertexColor_, image_, unfiltered_;
   DeviceBuffer<std::uint64_t> counts_, offsets_, keys_;
+  // The cells with candidates, their first candidates (+ the total) and count.
+  DeviceBuffer<std::int64_t> liveCells_, liveCount_;
+  DeviceBuffer<std::uint64_t> liveOffsets_;
   DeviceBuffer<unsigned char> scanTemp_;
   std::size_t scanBytes_ = 0;
   DeviceBuffer<unsigned long long> counters_, boundSum_;
