@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pbvr/camera.hpp"
+#include "pbvr/error.hpp"
 #include "pbvr/renderer.hpp"
 #include "pbvr/transfer_function.hpp"
 #include "support/backends.hpp"
@@ -132,6 +133,32 @@ TEST_P(WorkSkipping, DeviceImageEqualsTheHostImage) {
     EXPECT_EQ(device.devicePixels, nullptr);  // the CPU backend's memory is the host's
   }
   EXPECT_TRUE(identical(hostImage(device), host.image));
+}
+
+// The CUDA backend empties the subpixels as it superimposes them instead of
+// clearing the buffer before each frame; a shrinking, growing or failed
+// frame must still start from an empty buffer.
+TEST_P(WorkSkipping, EachFrameStartsFromAnEmptySubpixelBuffer) {
+  SpxView s;
+  Renderer renderer(GetParam());
+  Frame frame;
+  auto expectFresh = [&](int width, int level) {
+    s.settings.width = width;
+    s.settings.subpixelLevel = level;
+    renderer.render(s.scene, s.tf, s.camera(30.0), s.settings, frame);
+    Renderer fresh(GetParam());
+    const Frame expected = fresh.render(s.scene, s.tf, s.camera(30.0), s.settings);
+    EXPECT_TRUE(identical(frame.image, expected.image)) << width << " px, level " << level;
+  };
+  expectFresh(96, 3);
+  expectFresh(96, 3);  // the buffer the previous frame emptied
+  expectFresh(64, 2);  // a smaller one inside it
+  expectFresh(96, 4);  // larger than any before
+  expectFresh(96, 3);
+  s.settings.subpixelLevel = 0;  // invalid: refused before any work
+  EXPECT_THROW(renderer.render(s.scene, s.tf, s.camera(30.0), s.settings, frame),
+               InvalidArgumentError);
+  expectFresh(96, 3);
 }
 
 PBVR_INSTANTIATE_FOR_BACKENDS(WorkSkipping);

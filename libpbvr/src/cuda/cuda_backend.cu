@@ -204,11 +204,20 @@ constexpr GenerateKernel kGenerateKernels[3][2] = {
     {generateKernel<kPre, kPaperDensity>, generateKernel<kPre, kOpacityDensity>},
     {generateKernel<kPixel, kPaperDensity>, generateKernel<kPixel, kOpacityDensity>}};
 
-__global__ void superimposeKernel(const std::uint64_t* keys, SuperimposeView view, Rgba* image) {
+/// Also empties the pixel's subpixels for the next frame: the keys are read
+/// here anyway, and writing them back costs less than a separate clear pass.
+__global__ void superimposeKernel(std::uint64_t* keys, SuperimposeView view, Rgba* image) {
   const int x = blockIdx.x * blockDim.x + threadIdx.x;
   const int y = blockIdx.y * blockDim.y + threadIdx.y;
   if (x >= view.width || y >= view.height) return;
   image[static_cast<std::uint64_t>(y) * view.width + x] = superimposePixel(keys, view, x, y);
+  const int l = view.level;
+  const std::uint64_t rowLength = static_cast<std::uint64_t>(view.width) * l;
+  for (int sy = 0; sy < l; ++sy) {
+    std::uint64_t* row = keys + (static_cast<std::uint64_t>(y) * l + sy) * rowLength +
+                         static_cast<std::uint64_t>(x) * l;
+    for (int sx = 0; sx < l; ++sx) row[sx] = kEmptyKey;
+  }
 }
 
 __global__ void gaussianKernel(const Rgba* input, int width, int height, Rgba* output) {
@@ -253,10 +262,12 @@ class CudaBackend final : public Backend {
     PBVR_CUDA_CHECK(cudaDeviceGetStreamPriorityRange(&leastPriority, &greatestPriority));
     PBVR_CUDA_CHECK(cudaStreamCreateWithPriority(&stream_, cudaStreamNonBlocking, leastPriority));
     for (cudaEvent_t& event : events_) PBVR_CUDA_CHECK(cudaEventCreate(&event));
+    PBVR_CUDA_CHECK(cudaMallocHost(&hostTotals_, kTotals * sizeof(std::uint64_t)));
   }
   ~CudaBackend() override {
     for (cudaEvent_t event : events_) cudaEventDestroy(event);
     if (hostImage_ != nullptr) cudaFreeHost(hostImage_);
+    if (hostTotals_ != nullptr) cudaFreeHost(hostTotals_);
     cudaStreamDestroy(stream_);
   }
 
@@ -294,7 +305,13 @@ class CudaBackend final : public Backend {
       uploadedScene_ = scene.id();
       mark("upload");
     }
-    copyToDevice(tf_, *plan.tfTable);
+    // A pageable copy costs about 10 us; a TF that stays (camera moves,
+    // progressive frames) is not copied again.
+    if (*plan.tfTable != uploadedTf_) {
+      uploadedTf_.clear();
+      copyToDevice(tf_, *plan.tfTable);
+      uploadedTf_ = *plan.tfTable;
+    }
     const TfView tf = plan.tfView(tf_.data());
     const int gridCells = blocksFor(cells);
 
@@ -318,17 +335,17 @@ class CudaBackend final : public Backend {
     if (!boundsHeld) {
       cache_.invalidate();
       PBVR_CUDA_CHECK(
-          cudaMemsetAsync(boundSum_.data(), 0, 2 * sizeof(unsigned long long), stream_));
+          cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long), stream_));
       boundKernel<<<gridCells, kBlock, 0, stream_>>>(view, particleFrame, volume_.data(),
                                                      plan.candidatesPerBoundVolume,
-                                                     cellBound_.data(), boundSum_.data());
+                                                     cellBound_.data(), totals_.data() + kBoundSum);
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
     if (!countsHeld) {
       cache_.invalidateCounts();
       countKernel<<<gridCells, kBlock, 0, stream_>>>(
           plan.density, volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume,
-          boundSum_.data(), plan.particleBudget, plan.seed, cells, counts_.data());
+          totals_.data() + kBoundSum, plan.particleBudget, plan.seed, cells, counts_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
     mark("budget");  // kept stages still report (0 ms), so every frame lists the same stages
@@ -347,18 +364,22 @@ class CudaBackend final : public Backend {
     }
     mark("scan");
 
-    // counters_: emitted, projected, culled.
-    PBVR_CUDA_CHECK(cudaMemsetAsync(counters_.data(), 0, 3 * sizeof(unsigned long long), stream_));
-    PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
-                                    plan.subpixelCount() * sizeof(std::uint64_t),
-                                    stream_));  // all bits set = kEmptyKey
+    PBVR_CUDA_CHECK(
+        cudaMemsetAsync(totals_.data() + kEmitted, 0, 3 * sizeof(unsigned long long), stream_));
+    // The previous frame's superimpose left its subpixels empty; clear only
+    // what it did not cover (a new or larger buffer, or a frame that failed).
+    if (emptyKeys_ < plan.subpixelCount())
+      PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
+                                      plan.subpixelCount() * sizeof(std::uint64_t),
+                                      stream_));  // all bits set = kEmptyKey
+    emptyKeys_ = 0;
     mark("clear");
 
     kGenerateKernels
         [plan.classification]
         [plan.density]<<<generateBlocks_[plan.classification][plan.density], kBlock, 0, stream_>>>(
             view, particleFrame, liveCells_.data(), liveOffsets_.data(), liveCount_.data(),
-            keys_.data(), counters_.data());
+            keys_.data(), totals_.data() + kEmitted);
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("generate");
 
@@ -380,16 +401,15 @@ class CudaBackend final : public Backend {
     if (toHost)
       PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_, image_.data(), pixels * sizeof(Rgba),
                                       cudaMemcpyDeviceToHost, stream_));
-    // generated, emitted, projected, culled, then the bound sum (high, low).
-    std::uint64_t totals[6];
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[0], offsets_.data() + cells, sizeof(std::uint64_t),
-                                    cudaMemcpyDeviceToHost, stream_));
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[1], counters_.data(), 3 * sizeof(unsigned long long),
-                                    cudaMemcpyDeviceToHost, stream_));
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(&totals[4], boundSum_.data(), 2 * sizeof(unsigned long long),
+    // The frame's totals in one copy to pinned memory: three pageable
+    // copies cost about 30 us, more than a sparse frame's generation.
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(totals_.data() + kGenerated, offsets_.data() + cells,
+                                    sizeof(std::uint64_t), cudaMemcpyDeviceToDevice, stream_));
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(hostTotals_, totals_.data(), kTotals * sizeof(std::uint64_t),
                                     cudaMemcpyDeviceToHost, stream_));
     mark("download");
     PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    emptyKeys_ = plan.subpixelCount();
     if (!boundsHeld) cache_.boundsMade(inputs);
     if (!countsHeld) cache_.countsMade(plan.seed, plan.particleBudget);
 
@@ -416,11 +436,11 @@ class CudaBackend final : public Backend {
     }
     if (toHost) frame.stats.stageMs.emplace_back("host_copy", hostCopyMs_);  // pinned -> image
     frame.stats.budgetReused = countsHeld;
-    frame.stats.particlesGenerated = totals[0];
-    frame.stats.particlesEmitted = totals[1];
-    frame.stats.particlesProjected = totals[2];
-    frame.stats.particlesCulled = totals[3];
-    frame.stats.expectedCandidates = fixedTotal(totals[4], totals[5]);
+    frame.stats.particlesGenerated = hostTotals_[kGenerated];
+    frame.stats.particlesEmitted = hostTotals_[kEmitted];
+    frame.stats.particlesProjected = hostTotals_[kEmitted + 1];
+    frame.stats.particlesCulled = hostTotals_[kEmitted + 2];
+    frame.stats.expectedCandidates = fixedTotal(hostTotals_[kBoundSum], hostTotals_[kBoundSum + 1]);
     frame.stats.densityScale =
         plan.density == kOpacityDensity
             ? budgetScale(frame.stats.expectedCandidates, plan.particleBudget)
@@ -478,6 +498,7 @@ class CudaBackend final : public Backend {
                                "), but only " + mib(freeBytes) + " of " + mib(totalBytes) +
                                " are free; lower the image size or the subpixel level");
     }
+    if (keys_.growthBytes(plan.subpixelCount()) > 0) emptyKeys_ = 0;
     keys_.reserve(plan.subpixelCount());
     counts_.reserve(cells);
     offsets_.reserve(cells + 1);
@@ -489,8 +510,7 @@ class CudaBackend final : public Backend {
     image_.reserve(pixels);
     if (plan.gaussian) unfiltered_.reserve(pixels);
     if (plan.classification == kPre) vertexColor_.reserve(points);
-    counters_.reserve(3);
-    boundSum_.reserve(2);
+    totals_.reserve(kTotals);
     cellBound_.reserve(cells);
     if (upload) packed_.reserve(points);
     if (plan.imageOnHost && pixels > hostPixels_) {
@@ -517,12 +537,20 @@ class CudaBackend final : public Backend {
   DeviceBuffer<double> volume_, cellBound_;
   DeviceBuffer<Rgba> tf_, vertexColor_, image_, unfiltered_;
   DeviceBuffer<std::uint64_t> counts_, offsets_, keys_;
+  // Leading keys known to be kEmptyKey: superimpose empties what it reads.
+  std::size_t emptyKeys_ = 0;
   // The cells with candidates, their first candidates (+ the total) and count.
   DeviceBuffer<std::int64_t> liveCells_, liveCount_;
   DeviceBuffer<std::uint64_t> liveOffsets_;
   DeviceBuffer<unsigned char> scanTemp_;
   std::size_t scanBytes_ = 0;
-  DeviceBuffer<unsigned long long> counters_, boundSum_;
+  // The frame's totals: generated, then emitted, projected and culled (the
+  // generate kernel's counters), then the bound sum (high, low words), which
+  // stays while the bounds do.
+  static constexpr int kGenerated = 0, kEmitted = 1, kBoundSum = 4, kTotals = 6;
+  DeviceBuffer<unsigned long long> totals_;
+  std::uint64_t* hostTotals_ = nullptr;  // pinned
+  std::vector<Rgba> uploadedTf_;         // what tf_ holds
   DeviceBuffer<PackedPoint> packed_;
   BudgetCache cache_;
   int generateBlocks_[3][2] = {};  // per mode: as many as are resident at once
