@@ -69,11 +69,13 @@ PBVR_HD inline std::uint64_t poissonCount(double mean, std::uint64_t seed, std::
     return k;
   }
   const double root = ::sqrt(mean);
-  const double logMean = detLog(mean);
   const double b = 0.931 + 2.53 * root;
   const double a = -0.059 + 0.02483 * b;
-  const double logInvAlpha = detLog(1.1239 + 1.1328 / (b - 3.4));
   const double vr = 0.9277 - 3.6224 / (b - 2.0);
+  // The logarithms serve only the rounds the squeeze does not decide (about
+  // one in seven): computed on the first of them, they halve a cell's cost.
+  double logMean = 0.0, logInvAlpha = 0.0;
+  bool logsMade = false;
   // Each round accepts with probability above 0.9; 200 rejections in a row
   // (probability below 1e-200) fall back to the rounded mean.
   for (int round = 0; round < 200; ++round) {
@@ -83,6 +85,11 @@ PBVR_HD inline std::uint64_t poissonCount(double mean, std::uint64_t seed, std::
     const double k = ::floor((2.0 * a / us + b) * u + mean + 0.43);
     if (us >= 0.07 && v <= vr) return static_cast<std::uint64_t>(k);
     if (k < 0.0 || (us < 0.013 && v > us)) continue;
+    if (!logsMade) {
+      logMean = detLog(mean);
+      logInvAlpha = detLog(1.1239 + 1.1328 / (b - 3.4));
+      logsMade = true;
+    }
     if (detLog(v) + logInvAlpha - detLog(a / (us * us) + b) <=
         -mean + k * logMean - logFactorial(k))
       return static_cast<std::uint64_t>(k);
