@@ -5,12 +5,13 @@
 // grid-stride loop, finds the cell of its first by binary search in the
 // prefix sum of the counts of the cells that have candidates (compacted with
 // the budget, so that cells the TF leaves empty cost nothing), and walks on
-// through the cells its run covers, loading each cell's corners once. One thread per cell would
-// leave a warp waiting for its largest cell (real meshes have cell volumes, hence counts, spread
-// over orders of magnitude), and one thread per candidate loads the corners once per candidate;
-// runs of equal length give every thread the same work and load a cell once per run. The lanes of a
-// warp step through their runs in lockstep, so only the (rare) cell changes and the emitted
-// candidates' projection diverge.
+// through the cells its run covers, loading each cell's corners once. One
+// thread per cell would leave a warp waiting for its largest cell (real
+// meshes have cell volumes, hence counts, spread over orders of magnitude),
+// and one thread per candidate loads the corners once per candidate; runs of
+// equal length give every thread the same work and load a cell once per run.
+// The lanes of a warp step through their runs in lockstep, so only the (rare)
+// cell changes and the emitted candidates' projection diverge.
 #include <cuda_runtime.h>
 
 #include <thrust/iterator/counting_iterator.h>
