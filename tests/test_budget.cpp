@@ -72,5 +72,15 @@ TEST(Budget, CountDependsOnlyOnSeedAndCell) {
   EXPECT_GT(differences, 10);  // other seeds draw differently
 }
 
+TEST(Budget, AKeptMeanDrawsTheSameCounts) {
+  // Both sides of the search/PTRS switch at 10, zero, the 2^47 clamp, scaled.
+  for (const double mean : {0.0, 1e-9, 0.37, 3.5, 9.999999, 10.0, 10.5, 123.4, 6.0e9, kMaxCellMean})
+    for (const double scale : {1.0, 0.3})
+      for (std::uint64_t seed = 1; seed <= 20; ++seed)
+        ASSERT_EQ(poissonCount(cellPoissonMean(mean, scale), seed, 77),
+                  cellCandidateCount(mean, scale, seed, 77))
+            << mean << " x " << scale << ", seed " << seed;
+}
+
 }  // namespace
 }  // namespace pbvr::detail

@@ -161,6 +161,55 @@ TEST_P(WorkSkipping, EachFrameStartsFromAnEmptySubpixelBuffer) {
   expectFresh(96, 3);
 }
 
+// What a backend keeps from frame to frame (bounds, live cells and their
+// means, counts; on CUDA the subpixels superimpose left empty, and the
+// screen tiles no particle reached, which it neither reads nor empties) must
+// give every frame the image and totals a fresh renderer gives it: across new
+// seeds, a TF that leaves most tiles empty and back, and budget changes.
+TEST_P(WorkSkipping, KeptBudgetsAndEmptyTilesGiveTheImagesOfAFreshRenderer) {
+  SpxView s;
+  std::vector<Rgba> table = s.tf.table();
+  for (std::size_t k = 0; k < table.size() * 9 / 10; ++k) table[k].a = 0.0f;
+  TransferFunction sparse(table, 0.0f, 1.0f);
+  sparse.setRange(s.scene.scalarMin(), s.scene.scalarMax());
+  const TransferFunction full = s.tf;
+  Renderer renderer(GetParam());
+  Frame frame;
+  int step = 0;
+  auto expectFresh = [&](const TransferFunction& tf) {
+    renderer.render(s.scene, tf, s.camera(30.0), s.settings, frame);
+    Renderer fresh(GetParam());
+    const Frame expected = fresh.render(s.scene, tf, s.camera(30.0), s.settings);
+    EXPECT_TRUE(identical(frame.image, expected.image)) << "frame " << step;
+    EXPECT_EQ(frame.stats.particlesGenerated, expected.stats.particlesGenerated) << step;
+    EXPECT_EQ(frame.stats.particlesProjected, expected.stats.particlesProjected) << step;
+    ++step;
+  };
+  for (const DensityModel density : {DensityModel::Paper, DensityModel::OpacityCorrect}) {
+    s.settings.density = density;
+    s.settings.unitDistance = 0.3;
+    s.settings.particleBudget = 300'000;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {  // the means kept, new counts
+      s.settings.seed = seed;
+      expectFresh(full);
+    }
+    expectFresh(sparse);  // few tiles hold particles
+    s.settings.seed = 4;
+    expectFresh(sparse);
+    expectFresh(full);                   // every tile again, after frames that left most untouched
+    s.settings.particleBudget = 30'000;  // opacity-correct mode: means scaled anew
+    expectFresh(full);
+    s.settings.seed = 5;
+    expectFresh(full);
+  }
+  // The sparse TF does leave most of the image empty.
+  renderer.render(s.scene, sparse, s.camera(30.0), s.settings, frame);
+  int covered = 0;
+  for (const Rgba& pixel : frame.image.pixels) covered += pixel.a > 0.0f;
+  EXPECT_GT(covered, 0);
+  EXPECT_LT(covered, static_cast<int>(frame.image.pixels.size()) / 2);
+}
+
 PBVR_INSTANTIATE_FOR_BACKENDS(WorkSkipping);
 
 }  // namespace

@@ -41,7 +41,12 @@ bool BoundInputs::sameAs(const BoundInputs& other) const {
 void BudgetCache::boundsMade(BoundInputs inputs) {
   bounds_ = std::move(inputs);
   haveBounds_ = true;
-  haveCounts_ = false;
+  haveMeans_ = haveCounts_ = false;
+}
+
+void BudgetCache::meansMade(std::uint64_t budget) {
+  meansBudget_ = budget;
+  haveMeans_ = true;
 }
 
 void BudgetCache::countsMade(std::uint64_t seed, std::uint64_t budget) {

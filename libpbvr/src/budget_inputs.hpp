@@ -40,20 +40,28 @@ class BudgetCache {
   bool boundsValid(const BoundInputs& inputs) const {
     return haveBounds_ && bounds_.sameAs(inputs);
   }
+  /// True when, in addition, the cells' means were made with this budget
+  /// (a backend that keeps means apart from the counts: a new seed redraws
+  /// only the counts).
+  bool meansValid(const BoundInputs& inputs, std::uint64_t budget) const {
+    return haveMeans_ && boundsValid(inputs) && meansBudget_ == budget;
+  }
   /// True when, in addition, the counts were made with this seed and budget.
   bool countsValid(const BoundInputs& inputs, std::uint64_t seed, std::uint64_t budget) const {
     return haveCounts_ && boundsValid(inputs) && seed_ == seed && budget_ == budget;
   }
   void boundsMade(BoundInputs inputs);
+  void meansMade(std::uint64_t budget);
   void countsMade(std::uint64_t seed, std::uint64_t budget);
   /// Before recomputing into the buffers: they no longer match anything.
-  void invalidate() { haveBounds_ = haveCounts_ = false; }
+  void invalidate() { haveBounds_ = haveMeans_ = haveCounts_ = false; }
+  void invalidateMeans() { haveMeans_ = haveCounts_ = false; }
   void invalidateCounts() { haveCounts_ = false; }
 
  private:
   BoundInputs bounds_;
-  bool haveBounds_ = false, haveCounts_ = false;
-  std::uint64_t seed_ = 0, budget_ = 0;
+  bool haveBounds_ = false, haveMeans_ = false, haveCounts_ = false;
+  std::uint64_t meansBudget_ = 0, seed_ = 0, budget_ = 0;
 };
 
 }  // namespace pbvr::detail

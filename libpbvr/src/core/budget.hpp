@@ -73,4 +73,11 @@ PBVR_HD inline std::uint64_t cellCandidateCount(double mean, double scale, std::
   return poissonCount(mean * scale, seed, cell);
 }
 
+/// What cellCandidateCount draws from, for a backend that keeps it while only
+/// the seed changes: poissonCount(cellPoissonMean(mean, scale), seed, cell)
+/// is the same count.
+PBVR_HD inline PoissonMean cellPoissonMean(double mean, double scale) {
+  return poissonMean(mean * scale);
+}
+
 }  // namespace pbvr::detail

@@ -52,12 +52,26 @@ PBVR_HD inline double logFactorial(double n) {
   return (m - 0.5) * detLog(m) - m + 0.91893853320467274178 + series;
 }
 
+/// A cell's mean with what its draws need that does not depend on the seed:
+/// a backend that keeps the means (progressive frames differ only in the
+/// seed) computes the exponential once, not once a frame.
+struct PoissonMean {
+  double mean;
+  double expMinusMean;  // e^-mean for means in (0, 10), the search's start; else 0
+};
+
+PBVR_HD inline PoissonMean poissonMean(double mean) {
+  return {mean, mean > 0.0 && mean < 10.0 ? detExp(-mean) : 0.0};
+}
+
 /// A Poisson(mean) count, mean >= 0, from the cell's own random numbers.
-PBVR_HD inline std::uint64_t poissonCount(double mean, std::uint64_t seed, std::uint64_t cell) {
+PBVR_HD inline std::uint64_t poissonCount(const PoissonMean& m, std::uint64_t seed,
+                                          std::uint64_t cell) {
+  const double mean = m.mean;
   if (!(mean > 0.0)) return 0;
   CellUniforms uniform(seed, cell);
   if (mean < 10.0) {
-    double p = detExp(-mean), cumulative = p;
+    double p = m.expMinusMean, cumulative = p;
     const double u = uniform.next();
     std::uint64_t k = 0;
     // The tail beyond 100 has probability below 1e-60 for mean < 10.
@@ -95,6 +109,10 @@ PBVR_HD inline std::uint64_t poissonCount(double mean, std::uint64_t seed, std::
       return static_cast<std::uint64_t>(k);
   }
   return static_cast<std::uint64_t>(::floor(mean + 0.5));
+}
+
+PBVR_HD inline std::uint64_t poissonCount(double mean, std::uint64_t seed, std::uint64_t cell) {
+  return poissonCount(poissonMean(mean), seed, cell);
 }
 
 }  // namespace pbvr::detail

@@ -311,7 +311,8 @@ class CpuBackend final : public Backend {
       scratch_.reserve(scratchKeys, "the subpixel buffer");
   }
 
-  /// Bounds, counts and their prefix sum, each kept while its inputs stay.
+  /// Bounds, means, counts and their prefix sum, each kept while its inputs
+  /// stay: a new seed redraws only the counts.
   void budget(const Scene& scene, const FramePlan& plan, const ParticleFrame& particleFrame,
               int threads, FrameStats& stats) {
     const BoundInputs inputs = BoundInputs::of(scene, plan);
@@ -326,14 +327,22 @@ class CpuBackend final : public Backend {
 
     cache_.invalidateCounts();
     const std::int64_t cells = scene.cellCount();
+    if (!cache_.meansValid(inputs, plan.particleBudget)) {
+      cache_.invalidateMeans();
+      means_.reserve(static_cast<std::uint64_t>(cells), "the per-cell means");
+      const double* volume = scene.cellVolume().data();
+      const double* bound = bounds_.bounds();
+      parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
+        for (std::int64_t c = begin; c < end; ++c)
+          means_[c] =
+              cellPoissonMean(cellMean(volume[c], bound[c], plan.candidatesPerBoundVolume), scale);
+      });
+      cache_.meansMade(plan.particleBudget);
+    }
     counts_.reserve(static_cast<std::uint64_t>(cells), "the per-cell counts");
-    const double* volume = scene.cellVolume().data();
-    const double* bound = bounds_.bounds();
     parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
       for (std::int64_t c = begin; c < end; ++c)
-        counts_[c] =
-            cellCandidateCount(cellMean(volume[c], bound[c], plan.candidatesPerBoundVolume), scale,
-                               plan.seed, static_cast<std::uint64_t>(c));
+        counts_[c] = poissonCount(means_[c], plan.seed, static_cast<std::uint64_t>(c));
     });
     // Where each cell's candidates start in the frame's sequence of them.
     firstCandidate_.reserve(static_cast<std::uint64_t>(cells) + 1, "the per-cell counts");
@@ -345,6 +354,7 @@ class CpuBackend final : public Backend {
 
   const std::uint64_t passCandidates_;
   // Kept between frames so that a steady stream of frames does not reallocate.
+  HostBuffer<PoissonMean> means_;
   HostBuffer<std::uint64_t> counts_;
   HostBuffer<std::uint64_t> firstCandidate_;  // per cell + 1
   CellBounds bounds_;
