@@ -93,6 +93,7 @@ struct ParticleResult {
   bool inView;   // emitted and inside the view
   std::uint64_t subpixel;
   std::uint64_t key;
+  int column, row;  // the subpixel's coordinates (projection.hpp)
 };
 
 /// The largest opacity a particle of the cell can have: the TF's maximum over
@@ -161,7 +162,7 @@ PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const Particl
     payload = floatBits(scalar);  // the colour is looked up when superimposing
   }
 
-  ParticleResult result{false, false, 0, kEmptyKey};
+  ParticleResult result{false, false, 0, kEmptyKey, 0, 0};
   const float u = unitOpenFloat(r.w[3]);
   const float px = weigh(w, cell.x), py = weigh(w, cell.y), pz = weigh(w, cell.z);
   Projected p;
@@ -182,6 +183,8 @@ PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const Particl
   }
   result.inView = true;
   result.subpixel = p.subpixel;
+  result.column = p.column;
+  result.row = p.row;
   result.key = makeKey(p.depth, payload);
   return result;
 }

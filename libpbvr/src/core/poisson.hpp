@@ -74,11 +74,19 @@ PBVR_HD inline std::uint64_t poissonCount(const PoissonMean& m, std::uint64_t se
     double p = m.expMinusMean, cumulative = p;
     const double u = uniform.next();
     std::uint64_t k = 0;
-    // The tail beyond 100 has probability below 1e-60 for mean < 10.
+    // The tail beyond 100 has probability below 1e-60 for mean < 10. The
+    // quotients mean / k do not depend on the search: made four at a time,
+    // their divisions overlap instead of each waiting for the step before
+    // (on the GPU an FP64 division is a long dependent chain). The steps are
+    // the same operations in the same order, so the count is the same.
     while (u >= cumulative && k < 100) {
-      ++k;
-      p *= mean / static_cast<double>(k);
-      cumulative += p;
+      double quotient[4];
+      for (int j = 0; j < 4; ++j) quotient[j] = mean / static_cast<double>(k + 1 + j);
+      for (int j = 0; j < 4 && u >= cumulative && k < 100; ++j) {
+        ++k;
+        p *= quotient[j];
+        cumulative += p;
+      }
     }
     return k;
   }

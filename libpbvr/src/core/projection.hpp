@@ -22,15 +22,16 @@ struct ProjectionView {
 
 struct Projected {
   bool inView;
-  std::uint64_t subpixel;  // y * widthSub + x (row 0 at the top)
+  std::uint64_t subpixel;  // row * widthSub + column (row 0 at the top)
   float depth;             // view depth, in [near, far]
+  int column, row;         // the subpixel's coordinates
 };
 
 /// Drops points behind the camera, outside [near, far] and outside the image.
 PBVR_HD inline Projected projectPoint(const ProjectionView& v, float x, float y, float z) {
   const float dx = x - v.eye[0], dy = y - v.eye[1], dz = z - v.eye[2];
   const float depth = dx * v.forward[0] + dy * v.forward[1] + dz * v.forward[2];
-  Projected out{false, 0, depth};
+  Projected out{false, 0, depth, 0, 0};
   if (!(depth >= v.nearPlane && depth <= v.farPlane)) return out;
   const float xe = dx * v.right[0] + dy * v.right[1] + dz * v.right[2];
   const float ye = dx * v.up[0] + dy * v.up[1] + dz * v.up[2];
@@ -43,6 +44,8 @@ PBVR_HD inline Projected projectPoint(const ProjectionView& v, float x, float y,
   const int ix = static_cast<int>(sx), iy = static_cast<int>(sy);
   if (ix >= v.widthSub || iy >= v.heightSub) return out;  // rounding at the far edge
   out.inView = true;
+  out.column = ix;
+  out.row = iy;
   out.subpixel = static_cast<std::uint64_t>(iy) * static_cast<std::uint64_t>(v.widthSub) +
                  static_cast<std::uint64_t>(ix);
   return out;

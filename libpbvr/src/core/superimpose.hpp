@@ -36,6 +36,21 @@ PBVR_HD inline float depthFactor(const SuperimposeView& v, float depth) {
   return 1.0f - v.depthStrength * z;
 }
 
+/// A pixel from the colour sums of its `hits` subpixels with a particle; the
+/// others show the background.
+PBVR_HD inline Rgba pixelFromSums(const SuperimposeView& v, float r, float g, float b, int hits) {
+  const int l = v.level;
+  const float empty = static_cast<float>(l * l - hits);
+  const float count = static_cast<float>(l * l);
+  return {(r + empty * v.background.r) / count, (g + empty * v.background.g) / count,
+          (b + empty * v.background.b) / count, static_cast<float>(hits) / count};
+}
+
+/// A pixel no particle landed in: the same bits superimposePixel gives it.
+PBVR_HD inline Rgba emptyPixel(const SuperimposeView& v) {
+  return pixelFromSums(v, 0.0f, 0.0f, 0.0f, 0);
+}
+
 /// Pixel (x, y); `keys` holds W*l x H*l keys, row-major.
 PBVR_HD inline Rgba superimposePixel(const std::uint64_t* keys, const SuperimposeView& v, int x,
                                      int y) {
@@ -75,10 +90,7 @@ PBVR_HD inline Rgba superimposePixel(const std::uint64_t* keys, const Superimpos
     g = c.g * factorSum;
     b = c.b * factorSum;
   }
-  const float empty = static_cast<float>(l * l - hits);
-  const float count = static_cast<float>(l * l);
-  return {(r + empty * v.background.r) / count, (g + empty * v.background.g) / count,
-          (b + empty * v.background.b) / count, static_cast<float>(hits) / count};
+  return pixelFromSums(v, r, g, b, hits);
 }
 
 /// 3x3 binomial filter at (x, y), edges clamped.

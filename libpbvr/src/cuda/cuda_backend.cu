@@ -3,8 +3,9 @@
 // Thread mapping for particle generation: each thread takes a run of
 // kCandidatesPerThread consecutive candidates of the frame, in a persistent
 // grid-stride loop, finds the cell of its first by binary search in the
-// prefix sum of the counts of the cells that have candidates (compacted with
-// the budget, so that cells the TF leaves empty cost nothing), and walks on
+// prefix sum of the counts of the "live" cells, those whose mean is above
+// zero (compacted when the means are made, so that cells the TF leaves empty
+// cost nothing, also in the budgets of the next seeds), and walks on
 // through the cells its run covers, loading each cell's corners once. One
 // thread per cell would leave a warp waiting for its largest cell (real
 // meshes have cell volumes, hence counts, spread over orders of magnitude),
@@ -37,13 +38,37 @@ namespace pbvr::detail {
 namespace {
 
 constexpr int kBlock = 256;
+// Generation: blocks of 128 with at most 102 registers a thread, so that 5
+// are resident per SM (20 warps). The kernel is bound by the latency of its
+// loads and atomics; 256-thread blocks at 96 registers fit only 2 (16
+// warps), and capping at 80 or 64 registers spills (H200, bench_render:
+// generate 0.446 ms on Dragon with 256 x 2, 0.40 with 128 x 5).
+constexpr int kGenerateBlock = 128, kGenerateBlocksPerSm = 5;
 constexpr int kCopyThreads = 4;
 // Long enough that the corners are loaded once per run for most runs (cells
 // hold about 100 candidates in the benchmarks), short enough that a block's
-// step of kBlock runs stays balanced across the grid.
+// step of kGenerateBlock runs stays balanced across the grid.
 constexpr int kCandidatesPerThread = 16;
 // TF tables up to this many entries are staged in shared memory (16 KiB).
 constexpr int kSharedTfEntries = 1024;
+// Screen tiles of 32 x 32 subpixels record whether a particle landed in
+// them this frame, so that superimpose reads (and empties) only those.
+constexpr int kTileShift = 5;
+
+// The frame's totals on the device, copied to the host in one piece:
+// generated, emitted, projected and culled; the bound sum (high, low words),
+// which stays while the bounds do; the number of live cells, which stays
+// while the means do.
+constexpr int kGenerated = 0, kEmitted = 1, kProjected = 2, kCulled = 3, kBoundSum = 4,
+              kLiveCount = 6, kTotals = 7;
+
+/// Which screen tiles hold a particle: those whose stamp is this frame's.
+/// Stamps, not flags, so that no pass has to clear them.
+struct TileMarks {
+  std::uint32_t* stamps;
+  std::uint32_t stamp;
+  int tilesX;
+};
 
 __global__ void packKernel(const float* px, const float* py, const float* pz, const float* scalar,
                            std::int64_t points, PackedPoint* packed) {
@@ -71,17 +96,45 @@ __global__ void boundKernel(SceneView scene, ParticleFrame frame, const double* 
   if (local.hi != 0) atomicAdd(&sum[0], local.hi);
 }
 
-/// Second pass: the counts (opacity-correct mode: at the means scaled to the budget).
-__global__ void countKernel(int density, const double* volume, const double* bound,
-                            double candidatesPerBoundVolume, const unsigned long long* sum,
-                            std::uint64_t budget, std::uint64_t seed, std::int64_t cells,
-                            std::uint64_t* counts) {
+/// Cells with candidates in expectation ("live" cells), for cub::DeviceSelect:
+/// counts are drawn, and generation walks, only for these.
+struct HasMean {
+  const double* volume;
+  const double* bound;
+  double candidatesPerBoundVolume;
+  __device__ bool operator()(std::int64_t cell) const {
+    return cellMean(volume[cell], bound[cell], candidatesPerBoundVolume) > 0.0;
+  }
+};
+
+/// The live cells' means (opacity-correct mode: scaled to the budget), with
+/// what their Poisson draws need that does not depend on the seed.
+__global__ void liveMeansKernel(int density, const std::int64_t* liveCells,
+                                const unsigned long long* liveCount, const double* volume,
+                                const double* bound, double candidatesPerBoundVolume,
+                                const unsigned long long* sum, std::uint64_t budget,
+                                PoissonMean* means) {
   const double scale =
       density == kOpacityDensity ? budgetScale(fixedTotal(sum[0], sum[1]), budget) : 1.0;
-  for (std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; c < cells;
-       c += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
-    counts[c] = cellCandidateCount(cellMean(volume[c], bound[c], candidatesPerBoundVolume), scale,
-                                   seed, static_cast<std::uint64_t>(c));
+  const auto lives = static_cast<std::int64_t>(*liveCount);
+  for (std::int64_t k = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; k < lives;
+       k += static_cast<std::int64_t>(gridDim.x) * blockDim.x) {
+    const std::int64_t c = liveCells[k];
+    means[k] = cellPoissonMean(cellMean(volume[c], bound[c], candidatesPerBoundVolume), scale);
+  }
+}
+
+/// The seed's counts of the live cells, and 0 for the `items` past them (the
+/// scan runs over all cells in the frame that compacts them, before the host
+/// knows how many there are).
+__global__ void liveCountKernel(const PoissonMean* means, const std::int64_t* liveCells,
+                                const unsigned long long* liveCount, std::uint64_t seed,
+                                std::int64_t items, std::uint64_t* counts) {
+  const auto lives = static_cast<std::int64_t>(*liveCount);
+  for (std::int64_t k = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; k < items;
+       k += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
+    counts[k] =
+        k < lives ? poissonCount(means[k], seed, static_cast<std::uint64_t>(liveCells[k])) : 0;
 }
 
 __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t points, Rgba* color) {
@@ -90,9 +143,9 @@ __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t poin
     color[p] = classifyVertex(tf, scalar[p]);
 }
 
-/// offsets[k] = first candidate of the k-th cell with candidates; offsets[n] =
-/// total. Returns the largest k in [lo, hi] with offsets[k] <= candidate: the
-/// cell that holds it.
+/// offsets[k] = first candidate of the k-th live cell; offsets[n] = total.
+/// Returns the largest k in [lo, hi] with offsets[k] <= candidate: the cell
+/// that holds it (a live cell can draw no candidates).
 __device__ std::int64_t findCell(const std::uint64_t* offsets, std::int64_t lo, std::int64_t hi,
                                  std::uint64_t candidate) {
   while (lo < hi) {
@@ -105,48 +158,34 @@ __device__ std::int64_t findCell(const std::uint64_t* offsets, std::int64_t lo, 
   return lo;
 }
 
-/// Cells with candidates ("live" cells), for cub::DeviceSelect: generation
-/// walks only these.
-struct HasCandidates {
-  const std::uint64_t* counts;
-  __device__ bool operator()(std::int64_t cell) const { return counts[cell] > 0; }
-};
-
-/// liveOffsets[k] = first candidate of the k-th cell with candidates, and
-/// liveOffsets[n] = the total (offsets has one entry per cell + 1).
-__global__ void liveOffsetsKernel(const std::int64_t* liveCells, const std::int64_t* liveCount,
-                                  const std::uint64_t* offsets, std::int64_t cells,
-                                  std::uint64_t* liveOffsets) {
-  const std::int64_t n = *liveCount;
-  for (std::int64_t k = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; k <= n;
-       k += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
-    liveOffsets[k] = k < n ? offsets[liveCells[k]] : offsets[cells];
-}
-
 __device__ void addWarpSum(unsigned long long value, unsigned long long* target) {
   for (int offset = 16; offset > 0; offset /= 2)
     value += __shfl_down_sync(0xffffffffu, value, offset);
   if ((threadIdx.x & 31) == 0 && value != 0) atomicAdd(target, value);
 }
 
-/// counters[0] = emitted, counters[1] = projected, counters[2] = culled.
+/// Adds to totals[kEmitted], [kProjected] and [kCulled]; sets [kGenerated].
 /// One instance per mode, as on the CPU: the mode branches fold away.
 template <int Classification, int Density>
-__global__ void __launch_bounds__(kBlock)
+__global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
     generateKernel(SceneView scene, ParticleFrame frame, const std::int64_t* liveCells,
-                   const std::uint64_t* offsets, const std::int64_t* liveCount, std::uint64_t* keys,
-                   unsigned long long* counters) {
+                   const std::uint64_t* offsets, std::uint64_t* keys, TileMarks marks,
+                   unsigned long long* totals) {
   frame.classification = Classification;
   frame.density = Density;
+  const auto lives = static_cast<std::int64_t>(totals[kLiveCount]);
+  const std::uint64_t total = offsets[lives];
+  const std::uint64_t span = static_cast<std::uint64_t>(blockDim.x) * kCandidatesPerThread;
+  if (blockIdx.x == 0 && threadIdx.x == 0) totals[kGenerated] = total;
+  // A sparse frame leaves most of the persistent grid without candidates:
+  // those blocks leave before staging the TF.
+  if (blockIdx.x * span >= total) return;
   // The TF is read by every candidate: from shared memory, not through L1.
   __shared__ Rgba sharedTf[kSharedTfEntries];
   if (frame.tf.size <= kSharedTfEntries) {
     for (int i = threadIdx.x; i < frame.tf.size; i += blockDim.x) sharedTf[i] = frame.tf.table[i];
     frame.tf.table = sharedTf;
   }
-  const std::int64_t lives = *liveCount;  // cells with candidates
-  const std::uint64_t total = offsets[lives];
-  const std::uint64_t span = static_cast<std::uint64_t>(blockDim.x) * kCandidatesPerThread;
   unsigned long long emitted = 0, projected = 0, culled = 0;
   // A block's step covers few cells: two threads find the cells of its first
   // and last candidate, and every thread then searches only between them.
@@ -166,11 +205,18 @@ __global__ void __launch_bounds__(kBlock)
       CellData data = loadCell(scene, cell, Classification);
       bool skip = cellCulled(data, frame);
       while (g < end) {
-        if (g >= cellEnd) {  // on to the next cell with candidates
+        if (g >= cellEnd) {  // on to the next live cell with candidates
           ++live;
-          cell = liveCells[live];
           cellStart = cellEnd;
           cellEnd = offsets[live + 1];
+          if (g >= cellEnd) {
+            // Live cells can draw no candidates (small cells, most seeds):
+            // a search past a run of them, not a walk through it.
+            live = findCell(offsets, live + 1, blockCells[1], g);
+            cellStart = offsets[live];
+            cellEnd = offsets[live + 1];
+          }
+          cell = liveCells[live];
           data = loadCell(scene, cell, Classification);
           skip = cellCulled(data, frame);
         }
@@ -187,37 +233,53 @@ __global__ void __launch_bounds__(kBlock)
           ++projected;
           atomicMin(reinterpret_cast<unsigned long long*>(keys + p.subpixel),
                     static_cast<unsigned long long>(p.key));
+          // Read first: the tile's line stays in L1, and only its first
+          // particle of the frame stores.
+          std::uint32_t& tileStamp =
+              marks.stamps[(p.row >> kTileShift) * marks.tilesX + (p.column >> kTileShift)];
+          if (tileStamp != marks.stamp) tileStamp = marks.stamp;
         }
         ++g;
       }
     }
     __syncthreads();  // blockCells is rewritten in the next step
   }
-  addWarpSum(emitted, &counters[0]);
-  addWarpSum(projected, &counters[1]);
-  addWarpSum(culled, &counters[2]);
+  addWarpSum(emitted, &totals[kEmitted]);
+  addWarpSum(projected, &totals[kProjected]);
+  addWarpSum(culled, &totals[kCulled]);
 }
 
 using GenerateKernel = void (*)(SceneView, ParticleFrame, const std::int64_t*, const std::uint64_t*,
-                                const std::int64_t*, std::uint64_t*, unsigned long long*);
+                                std::uint64_t*, TileMarks, unsigned long long*);
 constexpr GenerateKernel kGenerateKernels[3][2] = {
     {generateKernel<kPost, kPaperDensity>, generateKernel<kPost, kOpacityDensity>},
     {generateKernel<kPre, kPaperDensity>, generateKernel<kPre, kOpacityDensity>},
     {generateKernel<kPixel, kPaperDensity>, generateKernel<kPixel, kOpacityDensity>}};
-
-/// Also empties the pixel's subpixels for the next frame: the keys are read
-/// here anyway, and writing them back costs less than a separate clear pass.
-__global__ void superimposeKernel(std::uint64_t* keys, SuperimposeView view, Rgba* image) {
+/// Reads only the subpixels of tiles a particle landed in, and empties those
+/// that hold one for the next frame: the keys are read here anyway, and
+/// writing them back costs less than a separate clear pass.
+__global__ void superimposeKernel(std::uint64_t* keys, SuperimposeView view, TileMarks marks,
+                                  Rgba* image) {
   const int x = blockIdx.x * blockDim.x + threadIdx.x;
   const int y = blockIdx.y * blockDim.y + threadIdx.y;
   if (x >= view.width || y >= view.height) return;
-  image[static_cast<std::uint64_t>(y) * view.width + x] = superimposePixel(keys, view, x, y);
   const int l = view.level;
+  bool marked = false;
+  for (int ty = (y * l) >> kTileShift; ty <= (y * l + l - 1) >> kTileShift; ++ty)
+    for (int tx = (x * l) >> kTileShift; tx <= (x * l + l - 1) >> kTileShift; ++tx)
+      marked |= marks.stamps[ty * marks.tilesX + tx] == marks.stamp;
+  Rgba* pixel = image + static_cast<std::uint64_t>(y) * view.width + x;
+  if (!marked) {
+    *pixel = emptyPixel(view);
+    return;
+  }
+  *pixel = superimposePixel(keys, view, x, y);
   const std::uint64_t rowLength = static_cast<std::uint64_t>(view.width) * l;
   for (int sy = 0; sy < l; ++sy) {
     std::uint64_t* row = keys + (static_cast<std::uint64_t>(y) * l + sy) * rowLength +
                          static_cast<std::uint64_t>(x) * l;
-    for (int sx = 0; sx < l; ++sx) row[sx] = kEmptyKey;
+    for (int sx = 0; sx < l; ++sx)
+      if (row[sx] != kEmptyKey) row[sx] = kEmptyKey;
   }
 }
 
@@ -255,7 +317,7 @@ class CudaBackend final : public Backend {
       for (int d = 0; d < 2; ++d) {
         int perSm = 0;
         PBVR_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
-            &perSm, kGenerateKernels[c][d], kBlock, 0));
+            &perSm, kGenerateKernels[c][d], kGenerateBlock, 0));
         generateBlocks_[c][d] = std::max(perSm, 1) * properties_.multiProcessorCount;
       }
     // The solver that shares the GPU keeps priority: render on the lowest.
@@ -328,11 +390,13 @@ class CudaBackend final : public Backend {
                          cellBound_.data(), cells,          packed_.data()};
     const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
                                       plan.density};
-    // Bounds, counts and prefix sum: each kept while its inputs stay
-    // (budget_inputs.hpp); a camera move in paper mode reuses all three.
+    // Bounds, live cells with their means, counts and prefix sum: each kept
+    // while its inputs stay (budget_inputs.hpp); a camera move in paper mode
+    // reuses all of them, a new seed only the first two.
     const BoundInputs inputs = BoundInputs::of(scene, plan);
     const bool boundsHeld = cache_.boundsValid(inputs);
-    const bool countsHeld = cache_.countsValid(inputs, plan.seed, plan.particleBudget);
+    const bool meansHeld = cache_.meansValid(inputs, plan.particleBudget);
+    const bool countsHeld = meansHeld && cache_.countsValid(inputs, plan.seed, plan.particleBudget);
     if (!boundsHeld) {
       cache_.invalidate();
       PBVR_CUDA_CHECK(
@@ -342,26 +406,35 @@ class CudaBackend final : public Backend {
                                                      cellBound_.data(), totals_.data() + kBoundSum);
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
+    if (!meansHeld) {
+      cache_.invalidateMeans();
+      std::size_t selectBytes = scanBytes_;
+      PBVR_CUDA_CHECK(cub::DeviceSelect::If(
+          scanTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
+          liveCells_.data(), totals_.data() + kLiveCount, cells,
+          HasMean{volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume}, stream_));
+      liveMeansKernel<<<gridCells, kBlock, 0, stream_>>>(
+          plan.density, liveCells_.data(), totals_.data() + kLiveCount, volume_.data(),
+          cellBound_.data(), plan.candidatesPerBoundVolume, totals_.data() + kBoundSum,
+          plan.particleBudget, liveMeans_.data());
+      PBVR_CUDA_CHECK(cudaGetLastError());
+      PBVR_CUDA_CHECK(cudaMemsetAsync(liveOffsets_.data(), 0, sizeof(std::uint64_t), stream_));
+    }
+    // Until the frame that compacts them ends, the host does not know how
+    // many cells are live: that frame draws (zero) counts for all cells.
+    const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
     if (!countsHeld) {
       cache_.invalidateCounts();
-      countKernel<<<gridCells, kBlock, 0, stream_>>>(
-          plan.density, volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume,
-          totals_.data() + kBoundSum, plan.particleBudget, plan.seed, cells, counts_.data());
+      liveCountKernel<<<blocksFor(countItems), kBlock, 0, stream_>>>(
+          liveMeans_.data(), liveCells_.data(), totals_.data() + kLiveCount, plan.seed, countItems,
+          counts_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
     mark("budget");  // kept stages still report (0 ms), so every frame lists the same stages
     if (!countsHeld) {
-      PBVR_CUDA_CHECK(cudaMemsetAsync(offsets_.data(), 0, sizeof(std::uint64_t), stream_));
       std::size_t scanBytes = scanBytes_;
       PBVR_CUDA_CHECK(cub::DeviceScan::InclusiveSum(scanTemp_.data(), scanBytes, counts_.data(),
-                                                    offsets_.data() + 1, cells, stream_));
-      std::size_t selectBytes = scanBytes_;
-      PBVR_CUDA_CHECK(cub::DeviceSelect::If(
-          scanTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
-          liveCells_.data(), liveCount_.data(), cells, HasCandidates{counts_.data()}, stream_));
-      liveOffsetsKernel<<<gridCells, kBlock, 0, stream_>>>(
-          liveCells_.data(), liveCount_.data(), offsets_.data(), cells, liveOffsets_.data());
-      PBVR_CUDA_CHECK(cudaGetLastError());
+                                                    liveOffsets_.data() + 1, countItems, stream_));
     }
     mark("scan");
 
@@ -374,13 +447,18 @@ class CudaBackend final : public Backend {
                                       plan.subpixelCount() * sizeof(std::uint64_t),
                                       stream_));  // all bits set = kEmptyKey
     emptyKeys_ = 0;
+    if (++tileStamp_ == 0) {  // wrapped around: no stamp may be mistaken for this frame's
+      PBVR_CUDA_CHECK(cudaMemsetAsync(tileStamps_.data(), 0,
+                                      tileStamps_.capacity() * sizeof(std::uint32_t), stream_));
+      tileStamp_ = 1;
+    }
+    const TileMarks marks{tileStamps_.data(), tileStamp_, tilesX(plan)};
     mark("clear");
 
-    kGenerateKernels
-        [plan.classification]
-        [plan.density]<<<generateBlocks_[plan.classification][plan.density], kBlock, 0, stream_>>>(
-            view, particleFrame, liveCells_.data(), liveOffsets_.data(), liveCount_.data(),
-            keys_.data(), totals_.data() + kEmitted);
+    kGenerateKernels[plan.classification][plan.density]<<<
+        generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_>>>(
+        view, particleFrame, liveCells_.data(), liveOffsets_.data(), keys_.data(), marks,
+        totals_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("generate");
 
@@ -389,7 +467,7 @@ class CudaBackend final : public Backend {
     const dim3 block2d(16, 16);
     const dim3 grid2d((plan.width + 15) / 16, (plan.height + 15) / 16);
     superimposeKernel<<<grid2d, block2d, 0, stream_>>>(
-        keys_.data(), superimpose, plan.gaussian ? unfiltered_.data() : image_.data());
+        keys_.data(), superimpose, marks, plan.gaussian ? unfiltered_.data() : image_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("superimpose");
     if (plan.gaussian) {
@@ -404,14 +482,16 @@ class CudaBackend final : public Backend {
                                       cudaMemcpyDeviceToHost, stream_));
     // The frame's totals in one copy to pinned memory: three pageable
     // copies cost about 30 us, more than a sparse frame's generation.
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(totals_.data() + kGenerated, offsets_.data() + cells,
-                                    sizeof(std::uint64_t), cudaMemcpyDeviceToDevice, stream_));
     PBVR_CUDA_CHECK(cudaMemcpyAsync(hostTotals_, totals_.data(), kTotals * sizeof(std::uint64_t),
                                     cudaMemcpyDeviceToHost, stream_));
     mark("download");
     PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_));
     emptyKeys_ = plan.subpixelCount();
     if (!boundsHeld) cache_.boundsMade(inputs);
+    if (!meansHeld) {
+      cache_.meansMade(plan.particleBudget);
+      hostLiveCount_ = static_cast<std::int64_t>(hostTotals_[kLiveCount]);
+    }
     if (!countsHeld) cache_.countsMade(plan.seed, plan.particleBudget);
 
     if (toHost) {
@@ -439,8 +519,8 @@ class CudaBackend final : public Backend {
     frame.stats.budgetReused = countsHeld;
     frame.stats.particlesGenerated = hostTotals_[kGenerated];
     frame.stats.particlesEmitted = hostTotals_[kEmitted];
-    frame.stats.particlesProjected = hostTotals_[kEmitted + 1];
-    frame.stats.particlesCulled = hostTotals_[kEmitted + 2];
+    frame.stats.particlesProjected = hostTotals_[kProjected];
+    frame.stats.particlesCulled = hostTotals_[kCulled];
     frame.stats.expectedCandidates = fixedTotal(hostTotals_[kBoundSum], hostTotals_[kBoundSum + 1]);
     frame.stats.densityScale =
         plan.density == kOpacityDensity
@@ -455,6 +535,13 @@ class CudaBackend final : public Backend {
         std::min<std::int64_t>(std::max<std::int64_t>(blocks, 1), persistentBlocks()));
   }
   int persistentBlocks() const { return properties_.multiProcessorCount * 8; }
+  static int tilesX(const FramePlan& plan) {
+    return ((plan.width * plan.level - 1) >> kTileShift) + 1;
+  }
+  static std::size_t tileCount(const FramePlan& plan) {
+    return static_cast<std::size_t>(tilesX(plan)) *
+           static_cast<std::size_t>(((plan.height * plan.level - 1) >> kTileShift) + 1);
+  }
 
   template <typename T>
   void copyToDevice(DeviceBuffer<T>& buffer, const std::vector<T>& values) {
@@ -475,13 +562,15 @@ class CudaBackend final : public Backend {
                                       static_cast<std::uint64_t*>(nullptr), scene.cellCount()));
     PBVR_CUDA_CHECK(cub::DeviceSelect::If(
         nullptr, selectBytes, thrust::counting_iterator<std::int64_t>(0),
-        static_cast<std::int64_t*>(nullptr), static_cast<std::int64_t*>(nullptr), scene.cellCount(),
-        HasCandidates{nullptr}));
+        static_cast<std::int64_t*>(nullptr), static_cast<unsigned long long*>(nullptr),
+        scene.cellCount(), HasMean{nullptr, nullptr, 0.0}));
     scanBytes = std::max(scanBytes, selectBytes);  // one temporary serves both
     const std::size_t keyBytes = keys_.growthBytes(plan.subpixelCount());
-    std::size_t needed = keyBytes + counts_.growthBytes(cells) + offsets_.growthBytes(cells + 1) +
-                         liveCells_.growthBytes(cells) + liveOffsets_.growthBytes(cells + 1) +
-                         scanTemp_.growthBytes(scanBytes) + image_.growthBytes(pixels) +
+    const std::size_t tiles = tileCount(plan);
+    std::size_t needed = keyBytes + counts_.growthBytes(cells) + liveCells_.growthBytes(cells) +
+                         liveMeans_.growthBytes(cells) + liveOffsets_.growthBytes(cells + 1) +
+                         tileStamps_.growthBytes(tiles) + scanTemp_.growthBytes(scanBytes) +
+                         image_.growthBytes(pixels) +
                          (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
                          (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
                          tf_.growthBytes(plan.tfTable->size()) + cellBound_.growthBytes(cells);
@@ -501,11 +590,16 @@ class CudaBackend final : public Backend {
     }
     if (keys_.growthBytes(plan.subpixelCount()) > 0) emptyKeys_ = 0;
     keys_.reserve(plan.subpixelCount());
+    if (tileStamps_.growthBytes(tiles) > 0) {
+      tileStamps_.reserve(tiles);
+      PBVR_CUDA_CHECK(
+          cudaMemsetAsync(tileStamps_.data(), 0, tiles * sizeof(std::uint32_t), stream_));
+      tileStamp_ = 0;
+    }
     counts_.reserve(cells);
-    offsets_.reserve(cells + 1);
     liveCells_.reserve(cells);
+    liveMeans_.reserve(cells);
     liveOffsets_.reserve(cells + 1);
-    liveCount_.reserve(1);
     scanTemp_.reserve(scanBytes);
     scanBytes_ = scanBytes;
     image_.reserve(pixels);
@@ -537,18 +631,19 @@ class CudaBackend final : public Backend {
   DeviceBuffer<std::int32_t> tets_;
   DeviceBuffer<double> volume_, cellBound_;
   DeviceBuffer<Rgba> tf_, vertexColor_, image_, unfiltered_;
-  DeviceBuffer<std::uint64_t> counts_, offsets_, keys_;
+  DeviceBuffer<std::uint64_t> counts_, keys_;
   // Leading keys known to be kEmptyKey: superimpose empties what it reads.
   std::size_t emptyKeys_ = 0;
-  // The cells with candidates, their first candidates (+ the total) and count.
-  DeviceBuffer<std::int64_t> liveCells_, liveCount_;
+  DeviceBuffer<std::uint32_t> tileStamps_;  // TileMarks
+  std::uint32_t tileStamp_ = 0;
+  // The live cells (their number is totals_[kLiveCount]), their means, and
+  // the first candidate of each (+ the total).
+  DeviceBuffer<std::int64_t> liveCells_;
+  DeviceBuffer<PoissonMean> liveMeans_;
   DeviceBuffer<std::uint64_t> liveOffsets_;
+  std::int64_t hostLiveCount_ = 0;  // valid while the means are held
   DeviceBuffer<unsigned char> scanTemp_;
   std::size_t scanBytes_ = 0;
-  // The frame's totals: generated, then emitted, projected and culled (the
-  // generate kernel's counters), then the bound sum (high, low words), which
-  // stays while the bounds do.
-  static constexpr int kGenerated = 0, kEmitted = 1, kBoundSum = 4, kTotals = 6;
   DeviceBuffer<unsigned long long> totals_;
   std::uint64_t* hostTotals_ = nullptr;  // pinned
   std::vector<Rgba> uploadedTf_;         // what tf_ holds

@@ -33,6 +33,7 @@ class DeviceBuffer {
     return count > capacity_ ? count * sizeof(T) : 0;
   }
 
+  std::size_t capacity() const { return capacity_; }
   T* data() { return data_; }
   const T* data() const { return data_; }
 
