@@ -3,9 +3,10 @@
 // Thread mapping for particle generation: each thread takes a run of
 // kCandidatesPerThread consecutive candidates of the frame, in a persistent
 // grid-stride loop, finds the cell of its first by binary search in the
-// prefix sum of the counts of the "live" cells, those whose mean is above
-// zero (compacted when the means are made, so that cells the TF leaves empty
-// cost nothing, also in the budgets of the next seeds), and walks on
+// prefix sum of the counts of the cells that drew candidates (listed as the
+// counts are drawn, from the "live" cells, those whose mean is above zero,
+// which are compacted when the means are made: cells the TF leaves empty cost
+// nothing, not even in the budgets of the next seeds), and walks on
 // through the cells its run covers, loading each cell's corners once. One
 // thread per cell would leave a warp waiting for its largest cell (real
 // meshes have cell volumes, hence counts, spread over orders of magnitude),
@@ -16,6 +17,7 @@
 #include <cuda_runtime.h>
 
 #include <thrust/iterator/counting_iterator.h>
+#include <thrust/iterator/transform_iterator.h>
 #include <cub/device/device_scan.cuh>
 #include <cub/device/device_select.cuh>
 
@@ -56,11 +58,12 @@ constexpr int kSharedTfEntries = 1024;
 constexpr int kTileShift = 5;
 
 // The frame's totals on the device, copied to the host in one piece:
-// generated, emitted, projected and culled; the bound sum (high, low words),
-// which stays while the bounds do; the number of live cells, which stays
-// while the means do.
-constexpr int kGenerated = 0, kEmitted = 1, kProjected = 2, kCulled = 3, kBoundSum = 4,
-              kLiveCount = 6, kTotals = 7;
+// generated, emitted, projected and culled; the number of cells that drew
+// candidates, which stays while the counts do; the bound sum (high, low
+// words), which stays while the bounds do; the number of live cells, which
+// stays while the means do.
+constexpr int kGenerated = 0, kEmitted = 1, kProjected = 2, kCulled = 3, kDrawnCount = 4,
+              kBoundSum = 5, kLiveCount = 7, kTotals = 8;
 
 /// Which screen tiles hold a particle: those whose stamp is this frame's.
 /// Stamps, not flags, so that no pass has to clear them.
@@ -124,18 +127,56 @@ __global__ void liveMeansKernel(int density, const std::int64_t* liveCells,
   }
 }
 
-/// The seed's counts of the live cells, and 0 for the `items` past them (the
-/// scan runs over all cells in the frame that compacts them, before the host
-/// knows how many there are).
-__global__ void liveCountKernel(const PoissonMean* means, const std::int64_t* liveCells,
-                                const unsigned long long* liveCount, std::uint64_t seed,
-                                std::int64_t items, std::uint64_t* counts) {
+/// The seed's counts of the live cells. The cells that drew candidates are
+/// appended to drawnCells and drawnCounts (*drawnCount of them, zero before),
+/// a warp's at a time, so that generation meets no empty cell (small cells
+/// draw none for most seeds). The list's order is the warps' and does not
+/// matter: a candidate depends only on (seed, cell, index), and the nearest
+/// particle wins a subpixel in any order of the atomics.
+__global__ void drawCountsKernel(const PoissonMean* means, const std::int64_t* liveCells,
+                                 const unsigned long long* liveCount, std::uint64_t seed,
+                                 std::int64_t* drawnCells, std::uint64_t* drawnCounts,
+                                 unsigned long long* drawnCount) {
   const auto lives = static_cast<std::int64_t>(*liveCount);
-  for (std::int64_t k = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; k < items;
-       k += static_cast<std::int64_t>(gridDim.x) * blockDim.x)
-    counts[k] =
-        k < lives ? poissonCount(means[k], seed, static_cast<std::uint64_t>(liveCells[k])) : 0;
+  const int lane = threadIdx.x & 31;
+  // Every lane takes every step, as the ballot needs (blockDim.x is a
+  // multiple of 32).
+  for (std::int64_t step = blockIdx.x * static_cast<std::int64_t>(blockDim.x); step < lives;
+       step += static_cast<std::int64_t>(gridDim.x) * blockDim.x) {
+    const std::int64_t k = step + threadIdx.x;
+    std::int64_t cell = 0;
+    std::uint64_t count = 0;
+    if (k < lives) {
+      cell = liveCells[k];
+      count = poissonCount(means[k], seed, static_cast<std::uint64_t>(cell));
+    }
+    const unsigned drew = __ballot_sync(0xffffffffu, count > 0);
+    if (drew == 0) continue;
+    const int leader = __ffs(drew) - 1;
+    unsigned long long first = 0;
+    if (lane == leader)
+      first = atomicAdd(drawnCount, static_cast<unsigned long long>(__popc(drew)));
+    first = __shfl_sync(0xffffffffu, first, leader);
+    if (count > 0) {
+      const unsigned long long at = first + __popc(drew & ((1u << lane) - 1u));
+      drawnCells[at] = cell;
+      drawnCounts[at] = count;
+    }
+  }
 }
+
+/// The scan's input: the drawn cells' counts, then zeros up to the items the
+/// host asks for (it does not know how many cells drew).
+struct DrawnCountAt {
+  const std::uint64_t* drawnCounts;
+  const unsigned long long* drawnCount;
+  __device__ std::uint64_t operator()(std::int64_t k) const {
+    return static_cast<unsigned long long>(k) < *drawnCount ? drawnCounts[k] : 0;
+  }
+};
+using DrawnCountIterator =
+    thrust::transform_iterator<DrawnCountAt, thrust::counting_iterator<std::int64_t>,
+                               std::uint64_t>;
 
 __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t points, Rgba* color) {
   for (std::int64_t p = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
@@ -143,9 +184,9 @@ __global__ void classifyKernel(TfView tf, const float* scalar, std::int64_t poin
     color[p] = classifyVertex(tf, scalar[p]);
 }
 
-/// offsets[k] = first candidate of the k-th live cell; offsets[n] = total.
-/// Returns the largest k in [lo, hi] with offsets[k] <= candidate: the cell
-/// that holds it (a live cell can draw no candidates).
+/// offsets[k] = first candidate of the k-th cell that drew candidates;
+/// offsets[n] = total. Returns the largest k in [lo, hi] with offsets[k] <=
+/// candidate: the cell that holds it.
 __device__ std::int64_t findCell(const std::uint64_t* offsets, std::int64_t lo, std::int64_t hi,
                                  std::uint64_t candidate) {
   while (lo < hi) {
@@ -168,13 +209,13 @@ __device__ void addWarpSum(unsigned long long value, unsigned long long* target)
 /// One instance per mode, as on the CPU: the mode branches fold away.
 template <int Classification, int Density>
 __global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
-    generateKernel(SceneView scene, ParticleFrame frame, const std::int64_t* liveCells,
+    generateKernel(SceneView scene, ParticleFrame frame, const std::int64_t* drawnCells,
                    const std::uint64_t* offsets, std::uint64_t* keys, TileMarks marks,
                    unsigned long long* totals) {
   frame.classification = Classification;
   frame.density = Density;
-  const auto lives = static_cast<std::int64_t>(totals[kLiveCount]);
-  const std::uint64_t total = offsets[lives];
+  const auto drawn = static_cast<std::int64_t>(totals[kDrawnCount]);
+  const std::uint64_t total = offsets[drawn];
   const std::uint64_t span = static_cast<std::uint64_t>(blockDim.x) * kCandidatesPerThread;
   if (blockIdx.x == 0 && threadIdx.x == 0) totals[kGenerated] = total;
   // A sparse frame leaves most of the persistent grid without candidates:
@@ -193,30 +234,23 @@ __global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
   for (std::uint64_t base = blockIdx.x * span; base < total; base += gridDim.x * span) {
     if (threadIdx.x < 2) {
       const std::uint64_t last = (base + span < total ? base + span : total) - 1;
-      blockCells[threadIdx.x] = findCell(offsets, 0, lives - 1, threadIdx.x == 0 ? base : last);
+      blockCells[threadIdx.x] = findCell(offsets, 0, drawn - 1, threadIdx.x == 0 ? base : last);
     }
     __syncthreads();  // also orders the shared TF before its first use
     std::uint64_t g = base + threadIdx.x * static_cast<std::uint64_t>(kCandidatesPerThread);
     const std::uint64_t end = g + kCandidatesPerThread < total ? g + kCandidatesPerThread : total;
     if (g < end) {
-      std::int64_t live = findCell(offsets, blockCells[0], blockCells[1], g);
-      std::int64_t cell = liveCells[live];
-      std::uint64_t cellStart = offsets[live], cellEnd = offsets[live + 1];
+      std::int64_t listed = findCell(offsets, blockCells[0], blockCells[1], g);
+      std::int64_t cell = drawnCells[listed];
+      std::uint64_t cellStart = offsets[listed], cellEnd = offsets[listed + 1];
       CellData data = loadCell(scene, cell, Classification);
       bool skip = cellCulled(data, frame);
       while (g < end) {
-        if (g >= cellEnd) {  // on to the next live cell with candidates
-          ++live;
+        if (g >= cellEnd) {  // on to the next cell
+          ++listed;
+          cell = drawnCells[listed];
           cellStart = cellEnd;
-          cellEnd = offsets[live + 1];
-          if (g >= cellEnd) {
-            // Live cells can draw no candidates (small cells, most seeds):
-            // a search past a run of them, not a walk through it.
-            live = findCell(offsets, live + 1, blockCells[1], g);
-            cellStart = offsets[live];
-            cellEnd = offsets[live + 1];
-          }
-          cell = liveCells[live];
+          cellEnd = offsets[listed + 1];
           data = loadCell(scene, cell, Classification);
           skip = cellCulled(data, frame);
         }
@@ -418,28 +452,34 @@ class CudaBackend final : public Backend {
           cellBound_.data(), plan.candidatesPerBoundVolume, totals_.data() + kBoundSum,
           plan.particleBudget, liveMeans_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
-      PBVR_CUDA_CHECK(cudaMemsetAsync(liveOffsets_.data(), 0, sizeof(std::uint64_t), stream_));
+      PBVR_CUDA_CHECK(cudaMemsetAsync(drawnOffsets_.data(), 0, sizeof(std::uint64_t), stream_));
     }
+    // The generate kernel's counters start at zero, and so does the list of
+    // cells that drew when the counts are drawn anew.
+    PBVR_CUDA_CHECK(cudaMemsetAsync(totals_.data() + kEmitted, 0,
+                                    (countsHeld ? 3 : 4) * sizeof(unsigned long long), stream_));
     // Until the frame that compacts them ends, the host does not know how
-    // many cells are live: that frame draws (zero) counts for all cells.
-    const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
+    // many cells are live (nor, ever, how many drew): that frame scans as
+    // many counts as there are cells.
+    const std::int64_t scanItems = meansHeld ? hostLiveCount_ : cells;
     if (!countsHeld) {
       cache_.invalidateCounts();
-      liveCountKernel<<<blocksFor(countItems), kBlock, 0, stream_>>>(
-          liveMeans_.data(), liveCells_.data(), totals_.data() + kLiveCount, plan.seed, countItems,
-          counts_.data());
+      drawCountsKernel<<<blocksFor(scanItems), kBlock, 0, stream_>>>(
+          liveMeans_.data(), liveCells_.data(), totals_.data() + kLiveCount, plan.seed,
+          drawnCells_.data(), drawnCounts_.data(), totals_.data() + kDrawnCount);
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
     mark("budget");  // kept stages still report (0 ms), so every frame lists the same stages
     if (!countsHeld) {
       std::size_t scanBytes = scanBytes_;
-      PBVR_CUDA_CHECK(cub::DeviceScan::InclusiveSum(scanTemp_.data(), scanBytes, counts_.data(),
-                                                    liveOffsets_.data() + 1, countItems, stream_));
+      PBVR_CUDA_CHECK(cub::DeviceScan::InclusiveSum(
+          scanTemp_.data(), scanBytes,
+          DrawnCountIterator(thrust::counting_iterator<std::int64_t>(0),
+                             DrawnCountAt{drawnCounts_.data(), totals_.data() + kDrawnCount}),
+          drawnOffsets_.data() + 1, scanItems, stream_));
     }
     mark("scan");
 
-    PBVR_CUDA_CHECK(
-        cudaMemsetAsync(totals_.data() + kEmitted, 0, 3 * sizeof(unsigned long long), stream_));
     // The previous frame's superimpose left its subpixels empty; clear only
     // what it did not cover (a new or larger buffer, or a frame that failed).
     if (emptyKeys_ < plan.subpixelCount())
@@ -457,7 +497,7 @@ class CudaBackend final : public Backend {
 
     kGenerateKernels[plan.classification][plan.density]<<<
         generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_>>>(
-        view, particleFrame, liveCells_.data(), liveOffsets_.data(), keys_.data(), marks,
+        view, particleFrame, drawnCells_.data(), drawnOffsets_.data(), keys_.data(), marks,
         totals_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("generate");
@@ -558,7 +598,9 @@ class CudaBackend final : public Backend {
     const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
     std::size_t scanBytes = 0, selectBytes = 0;
     PBVR_CUDA_CHECK(
-        cub::DeviceScan::InclusiveSum(nullptr, scanBytes, static_cast<std::uint64_t*>(nullptr),
+        cub::DeviceScan::InclusiveSum(nullptr, scanBytes,
+                                      DrawnCountIterator(thrust::counting_iterator<std::int64_t>(0),
+                                                         DrawnCountAt{nullptr, nullptr}),
                                       static_cast<std::uint64_t*>(nullptr), scene.cellCount()));
     PBVR_CUDA_CHECK(cub::DeviceSelect::If(
         nullptr, selectBytes, thrust::counting_iterator<std::int64_t>(0),
@@ -567,10 +609,10 @@ class CudaBackend final : public Backend {
     scanBytes = std::max(scanBytes, selectBytes);  // one temporary serves both
     const std::size_t keyBytes = keys_.growthBytes(plan.subpixelCount());
     const std::size_t tiles = tileCount(plan);
-    std::size_t needed = keyBytes + counts_.growthBytes(cells) + liveCells_.growthBytes(cells) +
-                         liveMeans_.growthBytes(cells) + liveOffsets_.growthBytes(cells + 1) +
-                         tileStamps_.growthBytes(tiles) + scanTemp_.growthBytes(scanBytes) +
-                         image_.growthBytes(pixels) +
+    std::size_t needed = keyBytes + liveCells_.growthBytes(cells) + liveMeans_.growthBytes(cells) +
+                         drawnCells_.growthBytes(cells) + drawnCounts_.growthBytes(cells) +
+                         drawnOffsets_.growthBytes(cells + 1) + tileStamps_.growthBytes(tiles) +
+                         scanTemp_.growthBytes(scanBytes) + image_.growthBytes(pixels) +
                          (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
                          (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
                          tf_.growthBytes(plan.tfTable->size()) + cellBound_.growthBytes(cells);
@@ -596,10 +638,11 @@ class CudaBackend final : public Backend {
           cudaMemsetAsync(tileStamps_.data(), 0, tiles * sizeof(std::uint32_t), stream_));
       tileStamp_ = 0;
     }
-    counts_.reserve(cells);
     liveCells_.reserve(cells);
     liveMeans_.reserve(cells);
-    liveOffsets_.reserve(cells + 1);
+    drawnCells_.reserve(cells);
+    drawnCounts_.reserve(cells);
+    drawnOffsets_.reserve(cells + 1);
     scanTemp_.reserve(scanBytes);
     scanBytes_ = scanBytes;
     image_.reserve(pixels);
@@ -631,16 +674,17 @@ class CudaBackend final : public Backend {
   DeviceBuffer<std::int32_t> tets_;
   DeviceBuffer<double> volume_, cellBound_;
   DeviceBuffer<Rgba> tf_, vertexColor_, image_, unfiltered_;
-  DeviceBuffer<std::uint64_t> counts_, keys_;
+  DeviceBuffer<std::uint64_t> keys_;
   // Leading keys known to be kEmptyKey: superimpose empties what it reads.
   std::size_t emptyKeys_ = 0;
   DeviceBuffer<std::uint32_t> tileStamps_;  // TileMarks
   std::uint32_t tileStamp_ = 0;
-  // The live cells (their number is totals_[kLiveCount]), their means, and
+  // The live cells (their number is totals_[kLiveCount]) and their means;
+  // the cells that drew candidates (totals_[kDrawnCount]), their counts and
   // the first candidate of each (+ the total).
-  DeviceBuffer<std::int64_t> liveCells_;
+  DeviceBuffer<std::int64_t> liveCells_, drawnCells_;
   DeviceBuffer<PoissonMean> liveMeans_;
-  DeviceBuffer<std::uint64_t> liveOffsets_;
+  DeviceBuffer<std::uint64_t> drawnCounts_, drawnOffsets_;
   std::int64_t hostLiveCount_ = 0;  // valid while the means are held
   DeviceBuffer<unsigned char> scanTemp_;
   std::size_t scanBytes_ = 0;
