@@ -1,6 +1,7 @@
 // Superimposing, depth enhancement and the Gaussian on hand-built buffers.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <vector>
 
 #include "core/key.hpp"
@@ -42,6 +43,25 @@ TEST(Superimpose, AveragesSubpixelsOverTheBackground) {
   const Rgba empty = b.pixel(1);
   EXPECT_FLOAT_EQ(empty.b, 1.0f);
   EXPECT_FLOAT_EQ(empty.a, 0.0f);
+}
+
+TEST(Superimpose, AnEmptyPixelHasTheBitsOfOneWithoutParticles) {
+  // The CUDA backend writes emptyPixel for screen tiles no particle reached,
+  // without reading their keys: it must equal superimposing them exactly.
+  for (const int classification : {kPost, kPre, kPixel})
+    for (const int level : {1, 2, 3, 7})
+      for (const Rgba background : {Rgba{0.1f, 0.7f, 1.0f / 3.0f, 1.0f}, Rgba{1, 1, 1, 0}}) {
+        Buffer b(classification);
+        b.view.level = level;
+        b.view.background = background;
+        b.view.depthEnhancement = 1;
+        const std::vector<std::uint64_t> empty(static_cast<std::size_t>(2 * level * level),
+                                               kEmptyKey);
+        const Rgba expected = superimposePixel(empty.data(), b.view, 1, 0);
+        const Rgba got = emptyPixel(b.view);
+        EXPECT_EQ(std::memcmp(&expected, &got, sizeof(Rgba)), 0)
+            << classification << ", level " << level;
+      }
 }
 
 TEST(Superimpose, PostClassificationLooksUpTheParticleScalar) {
