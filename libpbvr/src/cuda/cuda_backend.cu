@@ -44,7 +44,7 @@ constexpr int kBlock = 256;
 // are resident per SM (20 warps). The kernel is bound by the latency of its
 // loads and atomics; 256-thread blocks at 96 registers fit only 2 (16
 // warps), and capping at 80 or 64 registers spills (H200, bench_render:
-// generate 0.446 ms on Dragon with 256 x 2, 0.40 with 128 x 5).
+// generate 0.445 ms on Dragon with 256 x 2, 0.399 with 128 x 5).
 constexpr int kGenerateBlock = 128, kGenerateBlocksPerSm = 5;
 constexpr int kCopyThreads = 4;
 // Long enough that the corners are loaded once per run for most runs (cells
