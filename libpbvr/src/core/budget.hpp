@@ -62,6 +62,13 @@ PBVR_HD inline double budgetScale(double totalMean, std::uint64_t budget) {
   return totalMean > cap ? cap / totalMean : 1.0;
 }
 
+/// What a cell's count is drawn from: its scaled mean, with the part of the
+/// draw that does not depend on the seed. Backends keep it while only the
+/// seed changes and draw poissonCount(cellPoissonMean(...), seed, cell).
+PBVR_HD inline PoissonMean cellPoissonMean(double mean, double scale) {
+  return poissonMean(mean * scale);
+}
+
 /// A cell's candidates: a Poisson count at its (scaled) mean. The candidates
 /// then form a Poisson process, and so do the particles kept by thinning
 /// (core/particle.hpp): their expected image is exactly the emission-absorption
@@ -70,14 +77,7 @@ PBVR_HD inline double budgetScale(double totalMean, std::uint64_t budget) {
 /// frustum.
 PBVR_HD inline std::uint64_t cellCandidateCount(double mean, double scale, std::uint64_t seed,
                                                 std::uint64_t cell) {
-  return poissonCount(mean * scale, seed, cell);
-}
-
-/// What cellCandidateCount draws from, for a backend that keeps it while only
-/// the seed changes: poissonCount(cellPoissonMean(mean, scale), seed, cell)
-/// is the same count.
-PBVR_HD inline PoissonMean cellPoissonMean(double mean, double scale) {
-  return poissonMean(mean * scale);
+  return poissonCount(cellPoissonMean(mean, scale), seed, cell);
 }
 
 }  // namespace pbvr::detail
