@@ -210,6 +210,49 @@ TEST_P(WorkSkipping, KeptBudgetsAndEmptyTilesGiveTheImagesOfAFreshRenderer) {
   EXPECT_LT(covered, static_cast<int>(frame.image.pixels.size()) / 2);
 }
 
+// On CUDA, a pixel that no particle reached in this frame or the one before
+// is not written again. Whatever changes what an empty pixel holds or where
+// it lies (background, level, image size, the Gaussian's buffer) or which
+// pixels were empty (the camera) must write it anew: each frame is the
+// image a fresh renderer gives.
+TEST_P(WorkSkipping, EmptyPixelsKeptFromTheLastFrameAreThoseOfAFreshRenderer) {
+  SpxView s;
+  std::vector<Rgba> table = s.tf.table();
+  for (std::size_t k = 0; k < table.size() * 9 / 10; ++k) table[k].a = 0.0f;
+  TransferFunction sparse(table, 0.0f, 1.0f);
+  sparse.setRange(s.scene.scalarMin(), s.scene.scalarMax());
+  Renderer renderer(GetParam());
+  Frame frame;
+  double azimuth = 30.0;
+  int step = 0;
+  auto expectFresh = [&](const TransferFunction& tf) {
+    renderer.render(s.scene, tf, s.camera(azimuth), s.settings, frame);
+    Renderer fresh(GetParam());
+    const Frame expected = fresh.render(s.scene, tf, s.camera(azimuth), s.settings);
+    EXPECT_TRUE(identical(frame.image, expected.image)) << "frame " << step;
+    ++step;
+  };
+  expectFresh(sparse);
+  ++s.settings.seed;
+  expectFresh(sparse);  // empty in both frames: kept
+  azimuth = 120.0;
+  expectFresh(sparse);  // the object moved: pixels it left are emptied
+  s.settings.background = {0.2f, 0.3f, 0.4f, 1.0f};
+  expectFresh(sparse);
+  s.settings.gaussian = true;
+  expectFresh(sparse);
+  ++s.settings.seed;
+  expectFresh(sparse);
+  s.settings.gaussian = false;
+  expectFresh(sparse);
+  s.settings.subpixelLevel = 2;
+  expectFresh(sparse);
+  s.settings.width = 80;
+  expectFresh(sparse);
+  expectFresh(s.tf);  // every pixel reached, then few again
+  expectFresh(sparse);
+}
+
 PBVR_INSTANTIATE_FOR_BACKENDS(WorkSkipping);
 
 }  // namespace
