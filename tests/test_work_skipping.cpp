@@ -32,6 +32,15 @@ struct SpxView : test::SpxRainbow {
   Camera camera(double azimuth) const {
     return Camera::frame(scene.bounds(), 96.0 / 72.0, azimuth, 20.0);
   }
+  /// The TF with the lowest 90% of its range transparent: few tiles hold
+  /// particles.
+  TransferFunction mostlyTransparentTf() const {
+    std::vector<Rgba> table = tf.table();
+    for (std::size_t k = 0; k < table.size() * 9 / 10; ++k) table[k].a = 0.0f;
+    TransferFunction sparse(table, 0.0f, 1.0f);
+    sparse.setRange(scene.scalarMin(), scene.scalarMax());
+    return sparse;
+  }
 };
 
 using WorkSkipping = test::BackendTest;
@@ -168,10 +177,7 @@ TEST_P(WorkSkipping, EachFrameStartsFromAnEmptySubpixelBuffer) {
 // seeds, a TF that leaves most tiles empty and back, and budget changes.
 TEST_P(WorkSkipping, KeptBudgetsAndEmptyTilesGiveTheImagesOfAFreshRenderer) {
   SpxView s;
-  std::vector<Rgba> table = s.tf.table();
-  for (std::size_t k = 0; k < table.size() * 9 / 10; ++k) table[k].a = 0.0f;
-  TransferFunction sparse(table, 0.0f, 1.0f);
-  sparse.setRange(s.scene.scalarMin(), s.scene.scalarMax());
+  const TransferFunction sparse = s.mostlyTransparentTf();
   const TransferFunction full = s.tf;
   Renderer renderer(GetParam());
   Frame frame;
@@ -217,10 +223,7 @@ TEST_P(WorkSkipping, KeptBudgetsAndEmptyTilesGiveTheImagesOfAFreshRenderer) {
 // image a fresh renderer gives.
 TEST_P(WorkSkipping, EmptyPixelsKeptFromTheLastFrameAreThoseOfAFreshRenderer) {
   SpxView s;
-  std::vector<Rgba> table = s.tf.table();
-  for (std::size_t k = 0; k < table.size() * 9 / 10; ++k) table[k].a = 0.0f;
-  TransferFunction sparse(table, 0.0f, 1.0f);
-  sparse.setRange(s.scene.scalarMin(), s.scene.scalarMax());
+  const TransferFunction sparse = s.mostlyTransparentTf();
   Renderer renderer(GetParam());
   Frame frame;
   double azimuth = 30.0;
