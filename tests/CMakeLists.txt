@@ -27,6 +27,7 @@ add_executable(pbvr_tests
   test_render.cpp
   test_render_cpu_vs_cuda.cpp
   test_sampling.cpp
+  test_slot_counter.cpp
   test_superimpose.cpp
   test_transfer_function.cpp
   test_work_skipping.cpp

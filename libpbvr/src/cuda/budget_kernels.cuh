@@ -95,7 +95,7 @@ __global__ void drawCountsKernel(const PoissonMean* means, const std::int64_t* l
     const std::int64_t firstSlot = counter.slots(before);
     // A carry out of the candidates' bits corrupts the slots: nothing is
     // written past them, generation stops, and the host reports it.
-    if (first + warpCount > counter.candidateMask() || firstSlot + __popc(drew) > slotCapacity) {
+    if (counter.carried(before, warpCount) || firstSlot + __popc(drew) > slotCapacity) {
       if (lane == 0) counts[kCountsOverflowed] = 1;
       continue;
     }
