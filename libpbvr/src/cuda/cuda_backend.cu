@@ -165,7 +165,12 @@ class CudaBackend final : public Backend {
     // The generate kernel's counters start at zero, and so do the count words
     // when the counts are drawn anew: as the last frame's superimpose left
     // them, or (after a frame that failed, and at the first) from a memset.
-    if (!countsHeld) countPair_ = 1 - countPair_;
+    // The cache forgets the old counts before their pair is given up, so that
+    // no later frame can take them as held after this one fails.
+    if (!countsHeld) {
+      cache_.invalidateCounts();
+      countPair_ = 1 - countPair_;
+    }
     if (!countersEmptied_)
       PBVR_CUDA_CHECK(cudaMemsetAsync(
           totals_.data() + kEmitted, 0,
@@ -174,7 +179,6 @@ class CudaBackend final : public Backend {
     unsigned long long* counts = totals_.data() + countWords(countPair_);
     const SlotCounter counter = SlotCounter::forCells(cells);
     if (!countsHeld) {
-      cache_.invalidateCounts();
       // Until the frame that compacts them ends, the host does not know how
       // many cells are live: that frame's grid is sized for all.
       const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
