@@ -174,7 +174,8 @@ class CudaBackend final : public Backend {
     if (!countersEmptied_)
       PBVR_CUDA_CHECK(cudaMemsetAsync(
           totals_.data() + kEmitted, 0,
-          (countsHeld ? 3 : kBoundSum - kEmitted) * sizeof(unsigned long long), stream_));
+          ((countsHeld ? kCountWords : kBoundSum) - kEmitted) * sizeof(unsigned long long),
+          stream_));
     countersEmptied_ = false;
     unsigned long long* counts = totals_.data() + countWords(countPair_);
     const SlotCounter counter = SlotCounter::forCells(cells);
@@ -188,8 +189,8 @@ class CudaBackend final : public Backend {
           slotCells_.data(), offsets_.data(), totals_.data() + kLiveCount, counts);
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
-    mark("budget");  // kept stages still report (0 ms), so every frame lists the
-                     // same stages
+    // Kept stages still report (0 ms), so that every frame lists the same ones.
+    mark("budget");
 
     // The previous frame's superimpose left its subpixels empty; clear only
     // what it did not cover (a new or larger buffer, or a frame that failed).

@@ -44,11 +44,14 @@ constexpr int kWindow = 4 * kGenerateBlock;
 
 /// offsets[k] = first candidate of slot k (SlotCounter); offsets[slots] =
 /// total. Returns the largest k in [lo, hi] with offsets[k] <= candidate:
-/// the slot of the cell that holds it. Used only past a block's window.
-__device__ std::int64_t findCell(const std::uint64_t* offsets, std::int64_t lo, std::int64_t hi,
-                                 std::uint64_t candidate) {
+/// the slot of the cell that holds it (given offsets[lo] <= candidate). For
+/// the offsets in global memory (past a block's window) and those in the
+/// window, whose indices fit an int.
+template <typename Index>
+__device__ Index findSlot(const std::uint64_t* offsets, Index lo, Index hi,
+                          std::uint64_t candidate) {
   while (lo < hi) {
-    const std::int64_t mid = (lo + hi + 1) / 2;
+    const Index mid = (lo + hi + 1) / 2;
     if (offsets[mid] <= candidate)
       lo = mid;
     else
@@ -83,20 +86,6 @@ __device__ std::int64_t warpFindSlot(const std::uint64_t* offsets, std::int64_t 
 __device__ std::uint64_t windowOffset(const std::uint64_t* offsets, std::int64_t slots,
                                       std::int64_t k) {
   return k <= slots ? offsets[k] : ~std::uint64_t{0};
-}
-
-/// The largest j < kWindow with window[j] <= candidate, given window[0] <=
-/// candidate < window[kWindow].
-__device__ int findInWindow(const std::uint64_t* window, std::uint64_t candidate) {
-  int lo = 0, hi = kWindow - 1;
-  while (lo < hi) {
-    const int mid = (lo + hi + 1) / 2;
-    if (window[mid] <= candidate)
-      lo = mid;
-    else
-      hi = mid - 1;
-  }
-  return lo;
 }
 
 __device__ void addWarpSum(unsigned long long value, unsigned long long* target) {
@@ -165,8 +154,8 @@ __global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
     std::uint64_t g = base + threadIdx.x * run;
     const std::uint64_t end = g + run < total ? g + run : total;
     if (g < end) {
-      std::int64_t slot = g < window[kWindow] ? first + findInWindow(window, g)
-                                              : findCell(offsets, first + kWindow, lastSlot, g);
+      std::int64_t slot = g < window[kWindow] ? first + findSlot(window, 0, kWindow - 1, g)
+                                              : findSlot(offsets, first + kWindow, lastSlot, g);
       std::int64_t cell = slotCells[slot];
       std::uint64_t cellStart = offsetOf(slot), cellEnd = offsetOf(slot + 1);
       CellData data = loadCell(scene, cell, Classification);
