@@ -54,14 +54,23 @@ PBVR_HD inline double logFactorial(double n) {
 
 /// A cell's mean with what its draws need that does not depend on the seed:
 /// a backend that keeps the means (progressive frames differ only in the
-/// seed) computes the exponential once, not once a frame.
+/// seed) computes the exponential, or PTRS's square root, divisions and
+/// logarithms, once, not once a frame. (On the GPU the draws are bound by
+/// the latency of these FP64 chains, and a warp waits for its slowest lane.)
 struct PoissonMean {
   double mean;
-  double expMinusMean;  // e^-mean for means in (0, 10), the search's start; else 0
+  // Means in (0, 10): e^-mean, the search's start. Means of 10 and more:
+  // PTRS's b = 0.931 + 2.53 sqrt(mean) (its a is one product away).
+  double expMinusMeanOrB;
+  // Means of 10 and more: PTRS's v_r, ln(mean) and ln(1 / alpha).
+  double vr, logMean, logInvAlpha;
 };
 
 PBVR_HD inline PoissonMean poissonMean(double mean) {
-  return {mean, mean > 0.0 && mean < 10.0 ? detExp(-mean) : 0.0};
+  if (!(mean > 0.0)) return {mean, 0.0, 0.0, 0.0, 0.0};
+  if (mean < 10.0) return {mean, detExp(-mean), 0.0, 0.0, 0.0};
+  const double b = 0.931 + 2.53 * ::sqrt(mean);
+  return {mean, b, 0.9277 - 3.6224 / (b - 2.0), detLog(mean), detLog(1.1239 + 1.1328 / (b - 3.4))};
 }
 
 /// A Poisson(mean) count, mean >= 0, from the cell's own random numbers.
@@ -71,7 +80,7 @@ PBVR_HD inline std::uint64_t poissonCount(const PoissonMean& m, std::uint64_t se
   if (!(mean > 0.0)) return 0;
   CellUniforms uniform(seed, cell);
   if (mean < 10.0) {
-    double p = m.expMinusMean, cumulative = p;
+    double p = m.expMinusMeanOrB, cumulative = p;
     const double u = uniform.next();
     std::uint64_t k = 0;
     // The tail beyond 100 has probability below 1e-60 for mean < 10. The
@@ -90,14 +99,8 @@ PBVR_HD inline std::uint64_t poissonCount(const PoissonMean& m, std::uint64_t se
     }
     return k;
   }
-  const double root = ::sqrt(mean);
-  const double b = 0.931 + 2.53 * root;
+  const double b = m.expMinusMeanOrB;
   const double a = -0.059 + 0.02483 * b;
-  const double vr = 0.9277 - 3.6224 / (b - 2.0);
-  // The logarithms serve only the rounds the squeeze does not decide (about
-  // one in seven): computed on the first of them, they halve a cell's cost.
-  double logMean = 0.0, logInvAlpha = 0.0;
-  bool logsMade = false;
   // Each round accepts with probability above 0.9; 200 rejections in a row
   // (probability below 1e-200) fall back to the rounded mean.
   for (int round = 0; round < 200; ++round) {
@@ -105,15 +108,10 @@ PBVR_HD inline std::uint64_t poissonCount(const PoissonMean& m, std::uint64_t se
     const double v = uniform.next();
     const double us = 0.5 - (u < 0.0 ? -u : u);
     const double k = ::floor((2.0 * a / us + b) * u + mean + 0.43);
-    if (us >= 0.07 && v <= vr) return static_cast<std::uint64_t>(k);
+    if (us >= 0.07 && v <= m.vr) return static_cast<std::uint64_t>(k);
     if (k < 0.0 || (us < 0.013 && v > us)) continue;
-    if (!logsMade) {
-      logMean = detLog(mean);
-      logInvAlpha = detLog(1.1239 + 1.1328 / (b - 3.4));
-      logsMade = true;
-    }
-    if (detLog(v) + logInvAlpha - detLog(a / (us * us) + b) <=
-        -mean + k * logMean - logFactorial(k))
+    if (detLog(v) + m.logInvAlpha - detLog(a / (us * us) + b) <=
+        -mean + k * m.logMean - logFactorial(k))
       return static_cast<std::uint64_t>(k);
   }
   return static_cast<std::uint64_t>(::floor(mean + 0.5));
