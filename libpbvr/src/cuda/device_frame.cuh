@@ -14,12 +14,13 @@ namespace pbvr::detail {
 constexpr int kTileShift = 5;
 
 // The frame's totals on the device, handed to the host in one piece:
-// generated, emitted, projected and culled; two pairs of count words (the
+// generated, emitted, projected and culled; the generate steps taken past
+// the first of each block (generateKernel); two pairs of count words (the
 // slot counter, SlotCounter, and whether it overflowed), which stay while the
 // counts do; the bound sum (high, low words), which stays while the bounds
 // do; the number of live cells, which stays while the means do.
-constexpr int kGenerated = 0, kEmitted = 1, kProjected = 2, kCulled = 3, kCountWords = 4,
-              kBoundSum = 8, kLiveCount = 10, kTotals = 11;
+constexpr int kGenerated = 0, kEmitted = 1, kProjected = 2, kCulled = 3, kStepsTaken = 4,
+              kCountWords = 5, kBoundSum = 9, kLiveCount = 11, kTotals = 12;
 // Counts drawn anew use the other pair of count words than the counts before,
 // which the frame before emptied: every frame's superimpose empties the
 // generate counters and the pair not in use, so that no frame needs a

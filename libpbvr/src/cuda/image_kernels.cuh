@@ -27,7 +27,7 @@ __global__ void superimposeKernel(std::uint64_t* keys, SuperimposeView view, Til
   const int y = blockIdx.y * blockDim.y + threadIdx.y;
   if (x == 0 && y == 0) {
     for (int k = 0; k < kTotals; ++k) hostTotals[k] = totals[k];
-    totals[kEmitted] = totals[kProjected] = totals[kCulled] = 0;
+    totals[kEmitted] = totals[kProjected] = totals[kCulled] = totals[kStepsTaken] = 0;
     totals[countWords(1 - countPair) + kSlots] = 0;
     totals[countWords(1 - countPair) + kCountsOverflowed] = 0;
   }
