@@ -88,11 +88,17 @@ class CudaBackend final : public Backend {
     const bool toHost = plan.imageOnHost;
     reserveAll(scene, plan, upload);
 
+    // Each stage ends at an event; a stage that enqueued nothing ends at the
+    // one before and reports 0 ms, so that every frame lists the same stages
+    // without paying for events that time nothing (a short frame's host
+    // issues them while the GPU waits).
     std::vector<const char*> stageNames;
+    std::vector<int> stageEnds;
     int eventIndex = 0;
-    auto mark = [&](const char* stage) {
+    auto mark = [&](const char* stage, bool enqueued = true) {
       if (stage != nullptr) stageNames.push_back(stage);
-      PBVR_CUDA_CHECK(cudaEventRecord(events_[eventIndex++], stream_));
+      if (enqueued) PBVR_CUDA_CHECK(cudaEventRecord(events_[eventIndex++], stream_));
+      stageEnds.push_back(eventIndex - 1);
     };
     mark(nullptr);
 
@@ -171,6 +177,7 @@ class CudaBackend final : public Backend {
       cache_.invalidateCounts();
       countPair_ = 1 - countPair_;
     }
+    const bool budgetEnqueued = !countsHeld || !countersEmptied_;
     if (!countersEmptied_)
       PBVR_CUDA_CHECK(cudaMemsetAsync(
           totals_.data() + kEmitted, 0,
@@ -189,11 +196,11 @@ class CudaBackend final : public Backend {
           slotCells_.data(), offsets_.data(), totals_.data() + kLiveCount, counts);
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
-    // Kept stages still report (0 ms), so that every frame lists the same ones.
-    mark("budget");
+    mark("budget", budgetEnqueued);
 
     // The previous frame's superimpose left its subpixels empty; clear only
     // what it did not cover (a new or larger buffer, or a frame that failed).
+    const bool clearEnqueued = emptyKeys_ < plan.subpixelCount() || tileStamp_ + 1 == 0;
     if (emptyKeys_ < plan.subpixelCount())
       PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
                                       plan.subpixelCount() * sizeof(std::uint64_t),
@@ -205,7 +212,7 @@ class CudaBackend final : public Backend {
       tileStamp_ = 1;
     }
     const TileMarks marks{tileStamps_.data(), tileStamp_, tilesX(plan)};
-    mark("clear");
+    mark("clear", clearEnqueued);
 
     kGenerateKernels[plan.classification][plan.density]<<<
         generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_>>>(
@@ -240,7 +247,7 @@ class CudaBackend final : public Backend {
     if (toHost)
       PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_, image_.data(), pixels * sizeof(Rgba),
                                       cudaMemcpyDeviceToHost, stream_));
-    mark("download");
+    mark("download", toHost);
     PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_));
     emptyKeys_ = plan.subpixelCount();
     written_ = written;
@@ -275,7 +282,9 @@ class CudaBackend final : public Backend {
 
     for (std::size_t i = 0; i < stageNames.size(); ++i) {
       float ms = 0.0f;
-      PBVR_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[i], events_[i + 1]));
+      if (stageEnds[i + 1] != stageEnds[i])
+        PBVR_CUDA_CHECK(
+            cudaEventElapsedTime(&ms, events_[stageEnds[i]], events_[stageEnds[i + 1]]));
       frame.stats.stageMs.emplace_back(stageNames[i], ms);
     }
     if (toHost) frame.stats.stageMs.emplace_back("host_copy",
