@@ -200,16 +200,19 @@ class CudaBackend final : public Backend {
 
     // The previous frame's superimpose left its subpixels empty; clear only
     // what it did not cover (a new or larger buffer, or a frame that failed).
-    const bool clearEnqueued = emptyKeys_ < plan.subpixelCount() || tileStamp_ + 1 == 0;
-    if (emptyKeys_ < plan.subpixelCount())
+    bool clearEnqueued = false;
+    if (emptyKeys_ < plan.subpixelCount()) {
       PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
                                       plan.subpixelCount() * sizeof(std::uint64_t),
                                       stream_));  // all bits set = kEmptyKey
+      clearEnqueued = true;
+    }
     emptyKeys_ = 0;
     if (++tileStamp_ == 0) {  // wrapped around: no stamp may be mistaken for this frame's
       PBVR_CUDA_CHECK(cudaMemsetAsync(tileStamps_.data(), 0,
                                       tileStamps_.capacity() * sizeof(std::uint32_t), stream_));
       tileStamp_ = 1;
+      clearEnqueued = true;
     }
     const TileMarks marks{tileStamps_.data(), tileStamp_, tilesX(plan)};
     mark("clear", clearEnqueued);
