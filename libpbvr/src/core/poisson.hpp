@@ -80,22 +80,21 @@ PBVR_HD inline std::uint64_t poissonCount(const PoissonMean& m, std::uint64_t se
   if (!(mean > 0.0)) return 0;
   CellUniforms uniform(seed, cell);
   if (mean < 10.0) {
-    double p = m.expMinusMeanOrB, cumulative = p;
+    // The smallest k with u < F(k) = sum_{j<=k} e^-mean mean^j / j!, with
+    // no division: scaled by k!, the sum S = k! F(k) grows as S = k S + t,
+    // t = e^-mean mean^k, and u < F(k) is u k! < S. (On the GPU an FP64
+    // division is a long chain of instructions, and the warp waits for its
+    // slowest lane's search.) k! and mean^k stay finite: the tail beyond
+    // 100 has probability below 1e-60 for mean < 10, and 100! < 1e158.
     const double u = uniform.next();
+    double term = m.expMinusMeanOrB, sum = term, factorial = 1.0, kd = 0.0;
     std::uint64_t k = 0;
-    // The tail beyond 100 has probability below 1e-60 for mean < 10. The
-    // quotients mean / k do not depend on the search: made four at a time,
-    // their divisions overlap instead of each waiting for the step before
-    // (on the GPU an FP64 division is a long dependent chain). The steps are
-    // the same operations in the same order, so the count is the same.
-    while (u >= cumulative && k < 100) {
-      double quotient[4];
-      for (int j = 0; j < 4; ++j) quotient[j] = mean / static_cast<double>(k + 1 + j);
-      for (int j = 0; j < 4 && u >= cumulative && k < 100; ++j) {
-        ++k;
-        p *= quotient[j];
-        cumulative += p;
-      }
+    while (u * factorial >= sum && k < 100) {
+      ++k;
+      kd += 1.0;
+      term *= mean;
+      factorial *= kd;
+      sum = sum * kd + term;
     }
     return k;
   }
