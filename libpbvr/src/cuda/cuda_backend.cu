@@ -332,11 +332,17 @@ class CudaBackend final : public Backend {
     const auto cells = static_cast<std::size_t>(scene.cellCount());
     const auto points = static_cast<std::size_t>(scene.pointCount());
     const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
-    std::size_t selectBytes = 0;
-    PBVR_CUDA_CHECK(cub::DeviceSelect::If(
-        nullptr, selectBytes, thrust::counting_iterator<std::int64_t>(0),
-        static_cast<std::int64_t*>(nullptr), static_cast<unsigned long long*>(nullptr),
-        scene.cellCount(), HasMean{nullptr, nullptr, 0.0}));
+    // The selection's temporary storage depends only on the cell count; the
+    // query costs host time in every frame of a short one.
+    if (scene.cellCount() != selectCells_) {
+      selectBytes_ = 0;
+      PBVR_CUDA_CHECK(cub::DeviceSelect::If(
+          nullptr, selectBytes_, thrust::counting_iterator<std::int64_t>(0),
+          static_cast<std::int64_t*>(nullptr), static_cast<unsigned long long*>(nullptr),
+          scene.cellCount(), HasMean{nullptr, nullptr, 0.0}));
+      selectCells_ = scene.cellCount();
+    }
+    const std::size_t selectBytes = selectBytes_;
     const std::size_t keyBytes = keys_.growthBytes(plan.subpixelCount());
     const std::size_t tiles = tileCount(plan);
     const std::size_t slots = cells;  // one for each cell that draws (SlotCounter)
@@ -374,7 +380,6 @@ class CudaBackend final : public Backend {
     slotCells_.reserve(slots);
     offsets_.reserve(slots + 1);
     selectTemp_.reserve(selectBytes);
-    selectBytes_ = selectBytes;
     image_.reserve(pixels);
     if (plan.gaussian) unfiltered_.reserve(pixels);
     if (plan.classification == kPre) vertexColor_.reserve(points);
@@ -419,7 +424,8 @@ class CudaBackend final : public Backend {
   int countPair_ = 0;               // the count words in use (countWords)
   bool countersEmptied_ = false;    // by the last frame, which completed
   DeviceBuffer<unsigned char> selectTemp_;
-  std::size_t selectBytes_ = 0;
+  std::size_t selectBytes_ = 0;  // for selectCells_ cells
+  std::int64_t selectCells_ = -1;
   DeviceBuffer<unsigned long long> totals_;
   std::uint64_t* hostTotals_ = nullptr;    // pinned, mapped
   std::uint64_t* mappedTotals_ = nullptr;  // hostTotals_ as the device sees it
