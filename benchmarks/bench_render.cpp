@@ -266,6 +266,14 @@ void registerAll() {
       registerFrame(
           "BM_Transparent/" + sweep.mesh + "/" + suffix + "/percent:" + std::to_string(percent),
           sweep, backend);
+      // The same TF while a viewer turns the mesh: the counts are kept, so
+      // the frame draws none.
+      if (percent != 50) {
+        sweep.cameraOnly = true;
+        registerFrame("BM_TransparentCameraMove/" + sweep.mesh + "/" + suffix +
+                          "/percent:" + std::to_string(percent),
+                      sweep, backend);
+      }
     }
     for (const int level : {1, 2, 3, 4, 8}) {
       FrameCase sweep = gpu ? dragon : rfa;
