@@ -51,6 +51,7 @@ struct FrameCase {
   double transparent = 0.0;
   bool imageOnDevice = false;
   bool cameraOnly = false;  // every frame the same seed, a new camera: the budget is kept
+  bool stageTimes = true;   // RenderSettings::stageTimes
   /// Pre-classification colours the vertices and interpolates RGBA per
   /// particle: another sampling path than post's TF lookup.
   Classification classification = Classification::Post;
@@ -185,6 +186,7 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
     settings.particleBudget = frameCase.particles;
     settings.classification = frameCase.classification;
     if (frameCase.imageOnDevice) settings.imageMemory = ImageMemory::Device;
+    settings.stageTimes = frameCase.stageTimes;
     Camera camera =
         Camera::frame(scene.bounds(), static_cast<double>(frameCase.width) / frameCase.height,
                       kAzimuthDegrees, kElevationDegrees);
@@ -266,13 +268,21 @@ void registerAll() {
       registerFrame(
           "BM_Transparent/" + sweep.mesh + "/" + suffix + "/percent:" + std::to_string(percent),
           sweep, backend);
+      if (percent == 50) continue;
+      // Without the stages' timing events (RenderSettings::stageTimes).
+      FrameCase untimed = sweep;
+      untimed.stageTimes = false;
+      registerFrame("BM_TransparentUntimed/" + sweep.mesh + "/" + suffix +
+                        "/percent:" + std::to_string(percent),
+                    untimed, backend);
       // The same TF while a viewer turns the mesh: the counts are kept, so
       // the frame draws none.
-      if (percent != 50) {
-        sweep.cameraOnly = true;
-        registerFrame("BM_TransparentCameraMove/" + sweep.mesh + "/" + suffix +
-                          "/percent:" + std::to_string(percent),
-                      sweep, backend);
+      for (FrameCase moving : {sweep, untimed}) {
+        moving.cameraOnly = true;
+        registerFrame(std::string(moving.stageTimes ? "BM_TransparentCameraMove/"
+                                                    : "BM_TransparentCameraMoveUntimed/") +
+                          sweep.mesh + "/" + suffix + "/percent:" + std::to_string(percent),
+                      moving, backend);
       }
     }
     for (const int level : {1, 2, 3, 4, 8}) {

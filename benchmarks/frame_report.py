@@ -26,7 +26,10 @@ def limits_from(path):
 
 
 def rate(per_second):
-    """Per-second figures in G or M, whichever reads better."""
+    """Per-second figures in G or M, whichever reads better; "-" without a
+    generate stage's time (frames rendered with stageTimes off)."""
+    if per_second is None:
+        return "-"
     return f"{per_second / 1e9:.1f}G" if per_second >= 1e9 else f"{per_second / 1e6:.0f}M"
 
 
@@ -41,15 +44,17 @@ def main():
     for b in bench["benchmarks"]:
         name = b["name"].split("/min_time")[0].replace("/manual_time", "")
         drawn = b.get("generated", 0) - b.get("culled", 0)
-        gen_rate = b.get("generate_candidates_per_s", 0)
-        proj_rate = b.get("generate_projected_per_s", 0)
+        gen_rate = b.get("generate_candidates_per_s")
+        proj_rate = b.get("generate_projected_per_s")
         cells = [f"{b.get('ms_' + s, 0):.3f}" if "ms_" + s in b else "-" for s in stages]
-        rand = f"{proj_rate / 1e9 / limits['atomic_rand']:.2f}" if "atomic_rand" in limits else "-"
+        timed = proj_rate is not None
+        rand = (f"{proj_rate / 1e9 / limits['atomic_rand']:.2f}"
+                if timed and "atomic_rand" in limits else "-")
         patch = (f"{proj_rate / 1e9 / limits['atomic_patch']:.2f}"
-                 if "atomic_patch" in limits else "-")
+                 if timed and "atomic_patch" in limits else "-")
         print(f"| {name} | {b.get('median_ms', 0):.3f} | " + " | ".join(cells) +
               f" | {drawn / 1e6:.1f}M | {b.get('projected', 0) / 1e6:.1f}M | {rate(gen_rate)}"
-              f" | {rate(b.get('generate_budget_per_s', 0))} | {rate(proj_rate)} | {rand} | {patch} |")
+              f" | {rate(b.get('generate_budget_per_s'))} | {rate(proj_rate)} | {rand} | {patch} |")
 
 
 if __name__ == "__main__":

@@ -270,6 +270,28 @@ TEST_P(Render, ReusedFrameEqualsAFreshOne) {
   EXPECT_EQ(reused.image.pixels.size(), 40u * 120u);
 }
 
+TEST_P(Render, UntimedStagesGiveTheSameImageAndNoStageTimes) {
+  SpxFrame f;
+  Renderer renderer(GetParam());
+  for (const ImageMemory memory : {ImageMemory::Host, ImageMemory::Device}) {
+    f.settings.imageMemory = memory;
+    f.settings.stageTimes = true;
+    const Frame timed = renderer.render(f.scene, f.tf, f.camera, f.settings);
+    EXPECT_GT(timed.stats.stageMs.size(), 2u);
+    // Now: the next frame renders into the same GPU memory.
+    const Image timedImage = hostImage(timed);
+    f.settings.stageTimes = false;
+    // Twice: the second frame keeps the budget and the empty pixels of the first.
+    for (int frame = 0; frame < 2; ++frame) {
+      const Frame untimed = renderer.render(f.scene, f.tf, f.camera, f.settings);
+      EXPECT_TRUE(untimed.stats.stageMs.empty());
+      EXPECT_GT(untimed.stats.totalMs, 0.0);
+      EXPECT_EQ(untimed.stats.particlesProjected, timed.stats.particlesProjected);
+      EXPECT_TRUE(identical(hostImage(untimed), timedImage));
+    }
+  }
+}
+
 PBVR_INSTANTIATE_FOR_BACKENDS(Render);
 
 TEST(Backends, AskingForAMissingBackendIsAClearError) {

@@ -32,6 +32,7 @@ struct FramePlan {
   bool gaussian = false;
   /// False when the image stays in the backend's (GPU) memory: Frame::devicePixels.
   bool imageOnHost = true;
+  bool stageTimes = true;  // RenderSettings::stageTimes
   /// The TF table in host memory: the caller's, or (opacity-correct mode) a
   /// copy with opacities clamped to kMaxCorrectOpacity.
   const std::vector<Rgba>* tfTable = nullptr;

@@ -69,6 +69,7 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   plan.classification = classificationMode(settings.classification);
   plan.threads = settings.threads;
   plan.gaussian = settings.gaussian;
+  plan.stageTimes = settings.stageTimes;
   plan.tfTable = &tf.table();
   plan.particleBudget = settings.particleBudget;
   if (settings.density == DensityModel::OpacityCorrect) {

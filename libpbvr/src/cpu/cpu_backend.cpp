@@ -47,10 +47,13 @@ std::uint64_t defaultPassCandidates() {
 
 class StageTimer {
  public:
-  explicit StageTimer(FrameStats& stats) : stats_(stats), last_(Clock::now()) {}
+  /// `enabled` false (RenderSettings::stageTimes): laps record nothing.
+  StageTimer(FrameStats& stats, bool enabled)
+      : stats_(stats), enabled_(enabled), last_(Clock::now()) {}
   /// Adds the time since the last lap to `stage` (a stage repeated by passes
   /// keeps one entry).
   void lap(const char* stage) {
+    if (!enabled_) return;
     const auto now = Clock::now();
     const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
     last_ = now;
@@ -65,6 +68,7 @@ class StageTimer {
  private:
   using Clock = std::chrono::steady_clock;
   FrameStats& stats_;
+  bool enabled_;
   Clock::time_point last_;
 };
 
@@ -78,7 +82,7 @@ class CpuBackend final : public Backend {
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
     const int threads = resolveThreadCount(plan.threads);
     frame.stats.device = std::to_string(threads) + " CPU threads";
-    StageTimer timer(frame.stats);
+    StageTimer timer(frame.stats, plan.stageTimes);
     const std::int64_t cells = scene.cellCount();
     const TfView tf = plan.tfView(plan.tfTable->data());
 

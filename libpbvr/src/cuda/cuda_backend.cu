@@ -91,11 +91,12 @@ class CudaBackend final : public Backend {
     // Each stage ends at an event; a stage that enqueued nothing ends at the
     // one before and reports 0 ms, so that every frame lists the same stages
     // without paying for events that time nothing (a short frame's host
-    // issues them while the GPU waits).
+    // issues them while the GPU waits). Untimed frames record none.
     std::vector<const char*> stageNames;
     std::vector<int> stageEnds;
     int eventIndex = 0;
     auto mark = [&](const char* stage, bool enqueued = true) {
+      if (!plan.stageTimes) return;
       if (stage != nullptr) stageNames.push_back(stage);
       if (enqueued) PBVR_CUDA_CHECK(cudaEventRecord(events_[eventIndex++], stream_));
       stageEnds.push_back(eventIndex - 1);
@@ -290,8 +291,8 @@ class CudaBackend final : public Backend {
             cudaEventElapsedTime(&ms, events_[stageEnds[i]], events_[stageEnds[i + 1]]));
       frame.stats.stageMs.emplace_back(stageNames[i], ms);
     }
-    if (toHost) frame.stats.stageMs.emplace_back("host_copy",
-                                                 hostCopyMs_);  // pinned -> image
+    if (toHost && plan.stageTimes)
+      frame.stats.stageMs.emplace_back("host_copy", hostCopyMs_);  // pinned -> image
     frame.stats.budgetReused = countsHeld;
     frame.stats.particlesGenerated = hostTotals_[kGenerated];
     frame.stats.particlesEmitted = hostTotals_[kEmitted];
