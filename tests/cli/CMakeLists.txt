@@ -25,6 +25,7 @@ set(_cli_options
     --output --field --cell-data --info --stats --quiet --help --version
     --tf --opacity --range
     --particles --subpixel --classification --depth-enhancement --depth-strength --gaussian
+    --no-stage-times
     --size --background --seed --backend --threads
     --azimuth --elevation --distance --eye --target --up --fov --orthographic --near --far
     --density --unit-distance --frames --reference --reference-rays)
@@ -67,6 +68,12 @@ add_test(NAME cli.render_options
                  --eye=25,12,15 --target=7,3.5,-4 --up=0,1,0 --orthographic --stats=-)
 set_tests_properties(cli.render_options PROPERTIES
                      PASS_REGULAR_EXPRESSION "^{\"backend\":\"cpu\".*\"cells\":12936")
+# Untimed stages: the stats keep the frame's total and an empty "ms".
+add_test(NAME cli.render_untimed
+         COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/untimed.png --size 32x24 --particles 2e4
+                 --backend cpu --no-stage-times --stats=-)
+set_tests_properties(cli.render_untimed PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"ms\":{}.*\"total_ms\":[0-9.e+-]+")
 add_test(NAME cli.render_orbit
          COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/orbit.png --size 32x32 --particles 2e4
                  --backend cpu --azimuth -30 --elevation 20 --distance 40 --fov 40

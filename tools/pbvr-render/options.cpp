@@ -277,6 +277,10 @@ const std::vector<OptionSpec>& optionTable() {
          }},
         {render, "--gaussian", "", "", "3x3 Gaussian filter over the image (default: off)",
          [](Options& o, std::string_view, std::string_view) { o.settings.gaussian = true; }},
+        {render, "--no-stage-times", "", "",
+         "time whole frames only, not each stage: the stats' \"ms\" stays empty, and a GPU "
+         "skips the timing events, a few microseconds a frame (default: each stage timed)",
+         [](Options& o, std::string_view, std::string_view) { o.settings.stageTimes = false; }},
         {render, "--size", "", "WxH",
          "image size in pixels (default: " + numberText(defaults.width) + "x" +
              numberText(defaults.height) + ")",
