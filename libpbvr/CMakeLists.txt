@@ -22,7 +22,7 @@ add_library(pbvr STATIC
   src/cpu/cell_bounds.cpp
   src/cpu/tile_bins.cpp
   src/cpu/simd_dispatch.cpp
-  src/cpu/simd_sampling.cpp
+  src/cpu/simd_sampling_avx512.cpp
   src/cpu/simd_sampling_avx2.cpp
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp
@@ -41,7 +41,7 @@ target_include_directories(pbvr
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src
-    ${RANDOM123_INCLUDE_DIR})
+)
 target_compile_features(pbvr PUBLIC cxx_std_20)
 target_compile_options(pbvr PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
@@ -49,7 +49,7 @@ target_link_libraries(pbvr PUBLIC Threads::Threads)
 # The batched sampler must round as the scalar core code does (and as nvcc
 # with --fmad=false does): no fused multiply-adds, even where the target has them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/cpu/simd_sampling.cpp src/cpu/simd_sampling_avx2.cpp
+  set_source_files_properties(src/cpu/simd_sampling_avx512.cpp src/cpu/simd_sampling_avx2.cpp
     PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
 

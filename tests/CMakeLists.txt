@@ -50,7 +50,8 @@ find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE _pbvr_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/libpbvr/*.hpp ${PROJECT_SOURCE_DIR}/libpbvr/*.cpp
-       ${PROJECT_SOURCE_DIR}/libpbvr/*.cu ${PROJECT_SOURCE_DIR}/tests/*.hpp
+       ${PROJECT_SOURCE_DIR}/libpbvr/*.cu ${PROJECT_SOURCE_DIR}/libpbvr/*.inl
+       ${PROJECT_SOURCE_DIR}/tests/*.hpp
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tools/*.hpp
        ${PROJECT_SOURCE_DIR}/tools/*.cpp ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp
        ${PROJECT_SOURCE_DIR}/adapters/*.hpp ${PROJECT_SOURCE_DIR}/adapters/*.cpp)

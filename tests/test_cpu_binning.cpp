@@ -224,21 +224,28 @@ TEST_P(CpuBinning, ImageAndCountsEqualTheSerialPipeline) {
   // The backend's own pass size (one pass here), and passes of primes that
   // split cells and generation chunks: 7919 candidates (one chunk, so one
   // thread, per pass) and 40009 (three chunks per pass, so several threads).
-  for (const std::uint64_t passCandidates :
-       {std::uint64_t{0}, std::uint64_t{7919}, std::uint64_t{40009}}) {
-    const std::unique_ptr<detail::Backend> backend = detail::makeCpuBackend(passCandidates);
-    for (const int threads : {1, 2, 5}) {
-      SCOPED_TRACE(
-          std::to_string(threads) + " threads, passes of " +
-          (passCandidates == 0 ? std::string("any size") : std::to_string(passCandidates)));
-      settings.threads = threads;
-      const Frame frame = renderWithBackend(*backend, s.scene, s.tf, camera, settings);
-      EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
-      EXPECT_EQ(frame.stats.particlesCulled, expected.culled);
-      EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
-      EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
-      EXPECT_EQ(frame.stats.budgetCapped(), c.budgetBinds);
-      EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
+  // Every sampler this CPU runs, the scalar loop included: the tests force
+  // each ISA, so a machine with AVX-512 checks all three whole frames.
+  for (const detail::SimdIsa isa :
+       {detail::SimdIsa::kScalar, detail::SimdIsa::kAvx2, detail::SimdIsa::kAvx512}) {
+    if (!detail::cpuRunsSimdIsa(isa)) continue;
+    for (const std::uint64_t passCandidates :
+         {std::uint64_t{0}, std::uint64_t{7919}, std::uint64_t{40009}}) {
+      const std::unique_ptr<detail::Backend> backend = detail::makeCpuBackend(passCandidates, isa);
+      for (const int threads : {1, 2, 5}) {
+        SCOPED_TRACE(
+            std::string(detail::simdIsaName(isa)) + ", " + std::to_string(threads) +
+            " threads, passes of " +
+            (passCandidates == 0 ? std::string("any size") : std::to_string(passCandidates)));
+        settings.threads = threads;
+        const Frame frame = renderWithBackend(*backend, s.scene, s.tf, camera, settings);
+        EXPECT_EQ(frame.stats.particlesGenerated, expected.generated);
+        EXPECT_EQ(frame.stats.particlesCulled, expected.culled);
+        EXPECT_EQ(frame.stats.particlesEmitted, expected.emitted);
+        EXPECT_EQ(frame.stats.particlesProjected, expected.projected);
+        EXPECT_EQ(frame.stats.budgetCapped(), c.budgetBinds);
+        EXPECT_EQ(firstDifference(frame.image, expected.image), -1);
+      }
     }
   }
 }

@@ -15,11 +15,13 @@
 #include <random>
 #include <vector>
 
+#include "backend.hpp"
 #include "core/particle.hpp"
 #include "core/superimpose.hpp"
 #include "cpu/simd_sampling.hpp"
 #include "frame_plan.hpp"
 #include "pbvr/camera.hpp"
+#include "pbvr/error.hpp"
 
 namespace pbvr::detail {
 
@@ -322,17 +324,24 @@ TEST(CpuSimdDispatch, PicksTheWidestIsaTheCpuHas) {
 }
 
 TEST(CpuSimdDispatch, UsesThisCpusFeatures) {
-  const SimdIsa chosen =
-      chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2));
-  for (const int classification : {kPost, kPre, kPixel})
-    for (const int density : {kPaperDensity, kOpacityDensity})
-      EXPECT_EQ(simdBatchSampler(classification, density),
-                batchSamplerFor(chosen, classification, density))
-          << isaName(chosen) << " " << classification << " " << density;
+  const SimdIsa chosen = widestSimdIsa();
+  EXPECT_EQ(chosen,
+            chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2)));
+  EXPECT_TRUE(cpuRunsSimdIsa(chosen));
   if (cpuRunsSimdIsa(SimdIsa::kAvx512)) {
     EXPECT_EQ(chosen, SimdIsa::kAvx512);
-    EXPECT_NE(simdBatchSampler(kPost, kPaperDensity), nullptr);
-    EXPECT_NE(simdBatchSampler(kPre, kPaperDensity), nullptr);
+    EXPECT_NE(batchSamplerFor(chosen, kPost, kPaperDensity), nullptr);
+    EXPECT_NE(batchSamplerFor(chosen, kPre, kPaperDensity), nullptr);
+  }
+}
+
+TEST(CpuSimdDispatch, ABackendForAnIsaTheCpuLacksIsAnError) {
+  for (const SimdIsa isa : {SimdIsa::kScalar, SimdIsa::kAvx2, SimdIsa::kAvx512}) {
+    if (cpuRunsSimdIsa(isa)) {
+      EXPECT_NE(makeCpuBackend(0, isa), nullptr);
+    } else {
+      EXPECT_THROW(makeCpuBackend(0, isa), InvalidArgumentError) << simdIsaName(isa);
+    }
   }
 }
 

@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#include <random>
 #include <string>
+
+#include <Random123/philox.h>
 
 #include "core/rng.hpp"
 #include "core/tet_sampling.hpp"
@@ -192,6 +196,29 @@ TEST(Sampling, RandomWordsArePureFunctionsOfTheirCounter) {
   for (int k = 0; k < 4; ++k) EXPECT_EQ(a.w[k], b.w[k]);
   EXPECT_NE(a.w[0], c.w[0]);
   EXPECT_NE(a.w[0], d.w[0]);
+}
+
+// The library's Philox rounds (core/particle_math.inl, which the SIMD samplers
+// run on lanes) against Random123's own implementation, over counters whose
+// words cover the carries of the 32x32 multiplies and of the key schedule.
+TEST(Sampling, PhiloxIsRandom123s) {
+  std::mt19937_64 rng(2024);
+  for (int i = 0; i < 100000; ++i) {
+    const std::uint64_t seed = i < 4 ? ~0ull * static_cast<std::uint64_t>(i & 1) : rng();
+    const std::uint64_t cell = i < 4 ? ~0ull * static_cast<std::uint64_t>(i >> 1) : rng();
+    const std::uint64_t index = rng();
+    const RandomPurpose purpose = i % 2 == 0 ? RandomPurpose::Particle : RandomPurpose::Budget;
+    const RandomWords ours = randomWords(seed, cell, index, purpose);
+    r123::Philox4x32 generator;
+    const r123::Philox4x32::ctr_type counter = {
+        {static_cast<std::uint32_t>(cell), static_cast<std::uint32_t>(index),
+         static_cast<std::uint32_t>(index >> 32),
+         (static_cast<std::uint32_t>(purpose) << 24) ^ static_cast<std::uint32_t>(cell >> 32)}};
+    const r123::Philox4x32::key_type key = {
+        {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
+    const r123::Philox4x32::ctr_type theirs = generator(counter, key);
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(ours.w[k], theirs[k]) << "draw " << i << " word " << k;
+  }
 }
 
 }  // namespace

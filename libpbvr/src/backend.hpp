@@ -14,6 +14,7 @@
 #include "core/projection.hpp"
 #include "core/superimpose.hpp"
 #include "core/tf_lookup.hpp"
+#include "cpu/simd_isa.hpp"
 #include "pbvr/renderer.hpp"
 
 namespace pbvr::detail {
@@ -60,8 +61,11 @@ class Backend {
 };
 
 /// `passCandidates`: candidates the CPU backend bins per pass, 0 for its own
-/// choice (tests pass small numbers to make several passes).
-std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates = 0);
+/// choice (tests pass small numbers to make several passes). `isa`: the
+/// instruction set of its batched sampler, by default the widest this CPU
+/// runs (tests force each one); InvalidArgumentError if this CPU cannot run it.
+std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates = 0,
+                                        SimdIsa isa = widestSimdIsa());
 /// Throws BackendUnavailableError when not compiled in or no device exists.
 std::unique_ptr<Backend> makeCudaBackend();
 int cudaDeviceCount();

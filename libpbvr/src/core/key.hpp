@@ -9,6 +9,7 @@
 
 #include "core/bits.hpp"
 #include "core/hd.hpp"
+#include "core/particle_math.hpp"
 
 namespace pbvr::detail {
 
@@ -27,12 +28,7 @@ PBVR_HD inline std::uint32_t keyPayload(std::uint64_t key) {
 
 /// Pre-classification payload: 8-bit RGB (alpha has already decided emission).
 PBVR_HD inline std::uint32_t packRgb8(float r, float g, float b) {
-  auto channel = [](float v) -> std::uint32_t {
-    v = v > 0.0f ? v : 0.0f;
-    v = v < 1.0f ? v : 1.0f;
-    return static_cast<std::uint32_t>(v * 255.0f + 0.5f);
-  };
-  return channel(r) | (channel(g) << 8) | (channel(b) << 16);
+  return packRgb8Lanes(r, g, b);  // core/particle_math.inl
 }
 PBVR_HD inline float unpackChannel8(std::uint32_t payload, int channel) {
   return static_cast<float>((payload >> (8 * channel)) & 0xffu) * (1.0f / 255.0f);

@@ -19,14 +19,13 @@
 
 #include "core/det_math.hpp"
 #include "core/hd.hpp"
+#include "core/kernel_views.hpp"
+#include "core/particle_math.hpp"
 #include "core/projection.hpp"
 #include "core/tf_lookup.hpp"
 #include "pbvr/render_settings.hpp"
 
 namespace pbvr::detail {
-
-/// Density models as plain integers for kernels (see pbvr::DensityModel).
-enum DensityMode : int { kPaperDensity = 0, kOpacityDensity = 1 };
 
 /// Relative margin on every bound: the particle's arithmetic is float, so its
 /// value can exceed a bound computed from the corners by a few ulp.
@@ -34,7 +33,7 @@ inline constexpr double kBoundMargin = 1.0 + 1e-5;
 
 /// sigma * d = -ln(1 - alpha), alpha clamped to [0, kMaxCorrectOpacity].
 PBVR_HD inline double unitExtinction(float alpha) {
-  const float a = alpha < kMaxCorrectOpacity ? (alpha > 0.0f ? alpha : 0.0f) : kMaxCorrectOpacity;
+  const float a = clampOpacity(alpha);
   return a > 0.0f ? -detLog(1.0 - static_cast<double>(a)) : 0.0;
 }
 
@@ -118,17 +117,13 @@ PBVR_HD inline double cellDensityBound(const ProjectionView& v, const CellInView
 /// `distance` from the eye: keep it when u * bound < sigma_u * w.
 PBVR_HD inline bool keepCandidate(const ProjectionView& v, double bound, float alpha, float depth,
                                   float distance, float u) {
-  const double z = depth;
-  const double w = v.orthographic ? 1.0 : static_cast<double>(distance) / (z * z * z);
-  const double threshold = static_cast<double>(u) * bound;
   // Squeeze: a <= -ln(1 - a) <= a / (1 - a), so most candidates are decided
   // without the logarithm.
-  const float clamped =
-      alpha < kMaxCorrectOpacity ? (alpha > 0.0f ? alpha : 0.0f) : kMaxCorrectOpacity;
-  const double a = clamped;
-  if (threshold < a * w) return true;
-  if (threshold * (1.0 - a) >= a * w) return false;
-  return threshold < unitExtinction(alpha) * w;
+  const KeepSqueeze<double> s = squeezeCandidates<double>(v.orthographic != 0, bound,
+                                                          clampOpacity(alpha), depth, distance, u);
+  if (s.accept) return true;
+  if (s.reject) return false;
+  return s.threshold < unitExtinction(alpha) * s.weight;
 }
 
 }  // namespace pbvr::detail

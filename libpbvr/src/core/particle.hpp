@@ -1,16 +1,20 @@
 // pbvr: one particle, from random numbers to a subpixel key.
 //
 // Both backends call these functions: the CPU loads a cell once and loops over
-// its particles; the GPU gives each thread one particle. The arithmetic, and so
-// the particle, is the same either way.
+// its particles; the GPU gives each thread one particle. sampleParticle is the
+// scalar lane of core/particle_math.inl's sampleLanes, which the CPU's SIMD
+// samplers run on 8 or 16 candidates at a time: the arithmetic, and so the
+// particle, is the same everywhere.
 #pragma once
 
 #include <cstdint>
 
 #include "core/bits.hpp"
 #include "core/hd.hpp"
+#include "core/kernel_views.hpp"
 #include "core/key.hpp"
 #include "core/opacity_density.hpp"
+#include "core/particle_math.hpp"
 #include "core/projection.hpp"
 #include "core/rng.hpp"
 #include "core/tet_sampling.hpp"
@@ -18,9 +22,6 @@
 #include "pbvr/color.hpp"
 
 namespace pbvr::detail {
-
-/// Classification modes as plain integers for kernels (see pbvr::Classification).
-enum ClassificationMode : int { kPost = 0, kPre = 1, kPixel = 2 };
 
 /// A point's coordinates and scalar, for one 16-byte load (the CUDA backend
 /// packs them; the CPU reads the separate arrays).
@@ -42,15 +43,6 @@ struct SceneView {
   std::int64_t cellCount;
   /// px, py, pz and scalar packed per point, or null (then they are read).
   const PackedPoint* packed = nullptr;
-};
-
-/// What every particle of a frame shares.
-struct ParticleFrame {
-  std::uint64_t seed;
-  TfView tf;
-  ProjectionView projection;
-  int classification;  // ClassificationMode
-  int density;         // DensityMode
 };
 
 /// A cell's corners, loaded once for all of its particles.
@@ -85,7 +77,7 @@ PBVR_HD inline CellData loadCell(const SceneView& scene, std::int64_t cell, int 
 }
 
 PBVR_HD inline float weigh(const Barycentric& w, const float v[4]) {
-  return w.w0 * v[0] + w.w1 * v[1] + w.w2 * v[2] + w.w3 * v[3];
+  return weigh(w, v[0], v[1], v[2], v[3]);
 }
 
 struct ParticleResult {
@@ -137,55 +129,59 @@ PBVR_HD inline bool cellCulled(const CellData& cell, const ParticleFrame& frame)
          outsideView(frame.projection, cellInView(frame.projection, cell.x, cell.y, cell.z));
 }
 
+/// One cell as the scalar lane of sampleLanes (core/particle_math.inl) reads it.
+struct CellCorners {
+  const CellData& cell;
+  std::uint64_t id;  // global cell id
+
+  PBVR_HD float corner(CornerValue value, int k) const {
+    switch (value) {
+      case kCornerX:
+        return cell.x[k];
+      case kCornerY:
+        return cell.y[k];
+      case kCornerZ:
+        return cell.z[k];
+      case kCornerScalar:
+        return cell.scalar[k];
+      case kCornerRed:
+        return cell.color[k].r;
+      case kCornerGreen:
+        return cell.color[k].g;
+      case kCornerBlue:
+        return cell.color[k].b;
+      case kCornerAlpha:
+        break;
+    }
+    return cell.color[k].a;
+  }
+  PBVR_HD float paperBound() const { return static_cast<float>(cell.bound); }
+  PBVR_HD std::uint32_t cellIdLow() const { return static_cast<std::uint32_t>(id); }
+  PBVR_HD std::uint32_t cellIdHigh() const { return static_cast<std::uint32_t>(id >> 32); }
+};
+
+/// The opacity-correct test of sampleLanes for the scalar lane.
+PBVR_HD inline bool keepCandidates(const CellCorners& cells, const ProjectionView& v, float alpha,
+                                   float depth, float distance, float u, bool candidate) {
+  return candidate && keepCandidate(v, cells.cell.bound, alpha, depth, distance, u);
+}
+
 /// Particle `index` of `cell`: position by Glassner's fold, scalar by
 /// barycentric interpolation (seed, Eq. 8), emission by thinning to the
 /// opacity (paper mode) or to the opacity-correct density (which
 /// needs the depth, so it projects first), then projection.
 PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const ParticleFrame& frame,
                                              std::uint64_t cellId, std::uint64_t index) {
-  const RandomWords r = randomWords(frame.seed, cellId, index, RandomPurpose::Particle);
-  const Barycentric w =
-      glassnerFold(unitOpenFloat(r.w[0]), unitOpenFloat(r.w[1]), unitOpenFloat(r.w[2]));
-  const float scalar = weigh(w, cell.scalar);
-
-  float alpha;
-  std::uint32_t payload;
-  if (frame.classification == kPre) {
-    const float red[4] = {cell.color[0].r, cell.color[1].r, cell.color[2].r, cell.color[3].r};
-    const float green[4] = {cell.color[0].g, cell.color[1].g, cell.color[2].g, cell.color[3].g};
-    const float blue[4] = {cell.color[0].b, cell.color[1].b, cell.color[2].b, cell.color[3].b};
-    const float opacity[4] = {cell.color[0].a, cell.color[1].a, cell.color[2].a, cell.color[3].a};
-    alpha = weigh(w, opacity);
-    payload = packRgb8(weigh(w, red), weigh(w, green), weigh(w, blue));
-  } else {
-    alpha = lookupTf(frame.tf, scalar).a;
-    payload = floatBits(scalar);  // the colour is looked up when superimposing
-  }
-
-  ParticleResult result{false, false, 0, kEmptyKey, 0, 0};
-  const float u = unitOpenFloat(r.w[3]);
-  const float px = weigh(w, cell.x), py = weigh(w, cell.y), pz = weigh(w, cell.z);
-  Projected p;
-  if (frame.density == kOpacityDensity) {
-    p = projectPoint(frame.projection, px, py, pz);
-    if (!p.inView) return result;
-    const float dx = px - frame.projection.eye[0], dy = py - frame.projection.eye[1],
-                dz = pz - frame.projection.eye[2];
-    const float distance = ::sqrtf(dx * dx + dy * dy + dz * dz);
-    if (!keepCandidate(frame.projection, cell.bound, alpha, p.depth, distance, u)) return result;
-    result.emitted = true;
-  } else {
-    // u * a < alpha: kept with probability alpha / a (cellBound).
-    if (!(u * static_cast<float>(cell.bound) < alpha)) return result;
-    result.emitted = true;
-    p = projectPoint(frame.projection, px, py, pz);
-    if (!p.inView) return result;
-  }
+  const SampledLanes<float> s =
+      sampleLanes<float>(CellCorners{cell, cellId}, static_cast<std::uint32_t>(index),
+                         static_cast<std::uint32_t>(index >> 32), true, frame);
+  ParticleResult result{s.emitted, false, 0, kEmptyKey, 0, 0};
+  if (!s.inView) return result;
   result.inView = true;
-  result.subpixel = p.subpixel;
-  result.column = p.column;
-  result.row = p.row;
-  result.key = makeKey(p.depth, payload);
+  result.subpixel = subpixelIndex(frame.projection, s.column, s.row);
+  result.column = s.column;
+  result.row = s.row;
+  result.key = makeKey(s.depth, s.payload);
   return result;
 }
 

@@ -1,23 +1,21 @@
 // pbvr: counter-based random numbers.
 //
 // Every random number is a pure function of (frame seed, global cell id,
-// particle index, purpose): Philox4x32-10 from Random123, keyed by the seed,
-// with the rest as the counter. No generator state exists, so the CPU and CUDA
+// particle index, purpose): Philox4x32-10 (the algorithm of Random123, whose
+// own implementation the tests compare against), keyed by the seed, with the
+// rest as the counter. No generator state exists, so the CPU and CUDA
 // backends, any thread count and any MPI decomposition draw the same numbers.
+// The rounds are core/particle_math.inl's philoxRounds, which the SIMD samplers
+// run on lanes of counters.
 #pragma once
 
 #include <cstdint>
 
-#include <Random123/philox.h>
-
 #include "core/hd.hpp"
+#include "core/kernel_views.hpp"
+#include "core/particle_math.hpp"
 
 namespace pbvr::detail {
-
-enum class RandomPurpose : std::uint32_t {
-  Budget = 1,    // a cell's Poisson candidate count
-  Particle = 2,  // position (3 numbers) and emission test (1 number)
-};
 
 struct RandomWords {
   std::uint32_t w[4];
@@ -25,20 +23,17 @@ struct RandomWords {
 
 PBVR_HD inline RandomWords randomWords(std::uint64_t seed, std::uint64_t cell, std::uint64_t index,
                                        RandomPurpose purpose) {
-  r123::Philox4x32 generator;
-  r123::Philox4x32::ctr_type counter = {
+  RandomWords out{
       {static_cast<std::uint32_t>(cell), static_cast<std::uint32_t>(index),
        static_cast<std::uint32_t>(index >> 32),
        (static_cast<std::uint32_t>(purpose) << 24) ^ static_cast<std::uint32_t>(cell >> 32)}};
-  r123::Philox4x32::key_type key = {
-      {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
-  const r123::Philox4x32::ctr_type out = generator(counter, key);
-  return {{out[0], out[1], out[2], out[3]}};
+  philoxRounds(out.w, static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32));
+  return out;
 }
 
 /// A float in the open interval (0, 1): odd multiples of 2^-24, exact in float.
 PBVR_HD inline float unitOpenFloat(std::uint32_t word) {
-  return static_cast<float>((word >> 8) | 1u) * (1.0f / 16777216.0f);
+  return unitOpen<float>(word);
 }
 
 /// A double in [0, 1) with 53 random bits.

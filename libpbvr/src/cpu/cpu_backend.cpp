@@ -74,8 +74,12 @@ class StageTimer {
 
 class CpuBackend final : public Backend {
  public:
-  explicit CpuBackend(std::uint64_t passCandidates)
-      : passCandidates_(passCandidates > 0 ? passCandidates : defaultPassCandidates()) {}
+  CpuBackend(std::uint64_t passCandidates, SimdIsa isa)
+      : passCandidates_(passCandidates > 0 ? passCandidates : defaultPassCandidates()), isa_(isa) {
+    if (!cpuRunsSimdIsa(isa))
+      throw InvalidArgumentError(std::string("this CPU does not run ") + simdIsaName(isa) +
+                                 " instructions");
+  }
 
   BackendKind kind() const override { return BackendKind::Cpu; }
 
@@ -182,8 +186,8 @@ class CpuBackend final : public Backend {
     ParticleFrame particleFrame = anyMode;
     particleFrame.classification = Classification;
     particleFrame.density = Density;
-    // The batched sampler where this CPU and mode have one: the same results, bit for bit.
-    const BatchSampler batched = simdBatchSampler(Classification, Density);
+    // The batched sampler where the ISA and mode have one: the same results, bit for bit.
+    const BatchSampler batched = batchSamplerFor(isa_, Classification, Density);
     CellSlots slots;
     CandidateLanes lanes;
     LaneResults results;
@@ -357,6 +361,7 @@ class CpuBackend final : public Backend {
   }
 
   const std::uint64_t passCandidates_;
+  const SimdIsa isa_;
   // Kept between frames so that a steady stream of frames does not reallocate.
   HostBuffer<PoissonMean> means_;
   HostBuffer<std::uint64_t> counts_;
@@ -372,8 +377,8 @@ class CpuBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates) {
-  return std::make_unique<CpuBackend>(passCandidates);
+std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates, SimdIsa isa) {
+  return std::make_unique<CpuBackend>(passCandidates, isa);
 }
 
 }  // namespace pbvr::detail

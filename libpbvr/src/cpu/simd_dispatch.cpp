@@ -41,10 +41,22 @@ BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density) {
   return nullptr;
 }
 
-BatchSampler simdBatchSampler(int classification, int density) {
-  const SimdIsa isa =
+SimdIsa widestSimdIsa() {
+  static const SimdIsa widest =
       chooseSimdIsa(cpuRunsSimdIsa(SimdIsa::kAvx512), cpuRunsSimdIsa(SimdIsa::kAvx2));
-  return batchSamplerFor(isa, classification, density);
+  return widest;
+}
+
+const char* simdIsaName(SimdIsa isa) {
+  switch (isa) {
+    case SimdIsa::kAvx512:
+      return "avx512";
+    case SimdIsa::kAvx2:
+      return "avx2";
+    case SimdIsa::kScalar:
+      break;
+  }
+  return "scalar";
 }
 
 }  // namespace pbvr::detail

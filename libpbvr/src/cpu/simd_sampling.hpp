@@ -2,13 +2,11 @@
 //
 // sampleParticle (core/particle.hpp) draws one candidate at a time; on the CPU
 // most of a frame goes there. The batched sampler runs 16 candidates per step
-// (of one cell or of up to 16, see CellSlots) with the same operations in the
-// same order (Philox by 32x32 multiplies, Glassner's fold as selects,
-// interpolation with separate multiplies and adds, the TF lookup as a gather,
-// the opacity test in double where the scalar code uses double), so every
-// candidate's result is bit-identical to sampleParticle's; the rare candidates
-// that need the logarithm of the opacity-correct test are finished by the
-// scalar code. The files are compiled with -ffp-contract=off: a fused
+// (of one cell or of up to 16, see CellSlots): the same templates of
+// core/particle_math.inl, instantiated for SIMD lanes instead of one float,
+// so every candidate's result is bit-identical to sampleParticle's; the rare
+// candidates that need the logarithm of the opacity-correct test are finished
+// by the scalar code. The files are compiled with -ffp-contract=off: a fused
 // multiply-add would round differently from the scalar code and from the CUDA
 // backend.
 //
@@ -25,6 +23,7 @@
 #include <cstdint>
 
 #include "core/particle.hpp"
+#include "cpu/simd_isa.hpp"
 
 namespace pbvr::detail {
 
@@ -86,18 +85,6 @@ struct alignas(64) LaneResults {
 using BatchSampler = void (*)(const CellSlots& cells, const CandidateLanes& lanes,
                               const ParticleFrame& frame, LaneResults& out);
 
-/// The instruction sets with a batched sampler, narrowest first.
-enum class SimdIsa { kScalar, kAvx2, kAvx512 };
-
-/// The sampler a CPU with these features gets: the widest it can run. A pure
-/// function of its inputs, so that the choice is tested on any CPU.
-SimdIsa chooseSimdIsa(bool hasAvx512f, bool hasAvx2);
-
-/// Whether this CPU runs `isa`'s instructions: kScalar always, the others only
-/// in a build for x86-64 (the OS must save their registers, which
-/// __builtin_cpu_supports checks).
-bool cpuRunsSimdIsa(SimdIsa isa);
-
 /// The batched sampler of `isa` for a mode, or null for kScalar and where the
 /// build has no code for `isa`. The caller checks cpuRunsSimdIsa(isa) first:
 /// the tests call each one explicitly.
@@ -108,10 +95,5 @@ BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density);
 /// for x86-64.
 BatchSampler avx512BatchSampler(int classification, int density);
 BatchSampler avx2BatchSampler(int classification, int density);
-
-/// The batched sampler for a mode on this CPU: that of chooseSimdIsa(its
-/// features), or null where there is none (none for that ISA, or a build not
-/// for x86-64): then use sampleParticle.
-BatchSampler simdBatchSampler(int classification, int density);
 
 }  // namespace pbvr::detail

@@ -1,0 +1,75 @@
+// pbvr: the plain data every particle of a frame reads, in the memory space
+// of the backend that reads it: the transfer function's table, the camera
+// reduced to floats, the modes. Passed to kernels by value.
+#pragma once
+
+#include <cstdint>
+
+#include "core/hd.hpp"
+#include "pbvr/color.hpp"
+
+namespace pbvr::detail {
+
+/// Classification modes as plain integers for kernels (see pbvr::Classification).
+enum ClassificationMode : int { kPost = 0, kPre = 1, kPixel = 2 };
+
+/// Density models as plain integers for kernels (see pbvr::DensityModel).
+enum DensityMode : int { kPaperDensity = 0, kOpacityDensity = 1 };
+
+/// A TF table in the memory space of the backend that reads it.
+struct TfView {
+  const Rgba* table = nullptr;
+  int size = 0;  // >= 2
+  float rangeMin = 0.0f;
+  float scale = 1.0f;  // (size - 1) / (rangeMax - rangeMin)
+};
+
+/// The one place that turns a range into the table scale, so the host API
+/// (TransferFunction::evaluate) and the kernels look up exactly alike.
+PBVR_HD inline TfView makeTfView(const Rgba* table, int size, float rangeMin, float rangeMax) {
+  const double scale = static_cast<double>(size - 1) /
+                       (static_cast<double>(rangeMax) - static_cast<double>(rangeMin));
+  return {table, size, rangeMin, static_cast<float>(scale)};
+}
+
+/// A camera reduced to what the kernels need, in float.
+struct ProjectionView {
+  float eye[3];
+  float right[3], up[3], forward[3];  // orthonormal; forward points into the scene
+  float nearPlane, farPlane;
+  /// Perspective: subpixels per world unit at depth 1, (H*l / 2) / tan(fov / 2).
+  /// Orthographic: subpixels per world unit, H*l / orthoHeight.
+  float focal;
+  float centerX, centerY;   // W*l / 2, H*l / 2
+  int widthSub, heightSub;  // W*l, H*l
+  int orthographic;         // 0 or 1
+};
+
+/// What every particle of a frame shares.
+struct ParticleFrame {
+  std::uint64_t seed;
+  TfView tf;
+  ProjectionView projection;
+  int classification;  // ClassificationMode
+  int density;         // DensityMode
+};
+
+/// What a random number is drawn for: part of Philox's counter.
+enum class RandomPurpose : std::uint32_t {
+  Budget = 1,    // a cell's Poisson candidate count
+  Particle = 2,  // position (3 numbers) and emission test (1 number)
+};
+
+/// The values at a cell's corners that a particle interpolates.
+enum CornerValue : int {
+  kCornerX,
+  kCornerY,
+  kCornerZ,
+  kCornerScalar,
+  kCornerRed,  // pre-classification: the TF's colour at the corner
+  kCornerGreen,
+  kCornerBlue,
+  kCornerAlpha,
+};
+
+}  // namespace pbvr::detail
