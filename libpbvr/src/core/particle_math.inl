@@ -230,7 +230,7 @@ PBVR_HD inline SampledLanes<F> sampleLanes(const Cells& cells, typename LaneType
   Uint r[4] = {cells.cellIdLow(), indexLow, indexHigh,
                cells.cellIdHigh() ^ (static_cast<std::uint32_t>(RandomPurpose::Particle) << 24)};
   philoxRounds(r, static_cast<std::uint32_t>(frame.seed),
-             static_cast<std::uint32_t>(frame.seed >> 32));
+               static_cast<std::uint32_t>(frame.seed >> 32));
   const BarycentricLanes<F> w =
       glassnerFold(unitOpen<F>(r[0]), unitOpen<F>(r[1]), unitOpen<F>(r[2]));
 
