@@ -7,6 +7,7 @@
 #include <thrust/iterator/counting_iterator.h>
 #include <cub/device/device_select.cuh>
 
+#include <array>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -17,9 +18,11 @@
 #include "cpu/parallel_for.hpp"
 #include "cuda/budget_kernels.cuh"
 #include "cuda/cuda_check.hpp"
+#include "cuda/cuda_handles.hpp"
 #include "cuda/device_buffer.hpp"
 #include "cuda/device_frame.cuh"
 #include "cuda/generate_kernel.cuh"
+#include "cuda/host_memory.hpp"
 #include "cuda/image_kernels.cuh"
 #include "cuda/scene_kernels.cuh"
 #include "pbvr/error.hpp"
@@ -63,18 +66,10 @@ class CudaBackend final : public Backend {
     // The solver that shares the GPU keeps priority: render on the lowest.
     int leastPriority = 0, greatestPriority = 0;
     PBVR_CUDA_CHECK(cudaDeviceGetStreamPriorityRange(&leastPriority, &greatestPriority));
-    PBVR_CUDA_CHECK(cudaStreamCreateWithPriority(&stream_, cudaStreamNonBlocking, leastPriority));
-    for (cudaEvent_t& event : events_) PBVR_CUDA_CHECK(cudaEventCreate(&event));
+    stream_ = createStream(cudaStreamNonBlocking, leastPriority);
+    for (CudaEvent& event : events_) event = createEvent();
     // Mapped: the superimpose kernel writes the totals straight to the host.
-    PBVR_CUDA_CHECK(
-        cudaHostAlloc(&hostTotals_, kTotals * sizeof(std::uint64_t), cudaHostAllocMapped));
-    PBVR_CUDA_CHECK(cudaHostGetDevicePointer(&mappedTotals_, hostTotals_, 0));
-  }
-  ~CudaBackend() override {
-    for (cudaEvent_t event : events_) cudaEventDestroy(event);
-    if (hostImage_ != nullptr) cudaFreeHost(hostImage_);
-    if (hostTotals_ != nullptr) cudaFreeHost(hostTotals_);
-    cudaStreamDestroy(stream_);
+    hostTotals_ = MappedHostArray<std::uint64_t>(kTotals);
   }
 
   BackendKind kind() const override { return BackendKind::Cuda; }
@@ -98,7 +93,7 @@ class CudaBackend final : public Backend {
     auto mark = [&](const char* stage, bool enqueued = true) {
       if (!plan.stageTimes) return;
       if (stage != nullptr) stageNames.push_back(stage);
-      if (enqueued) PBVR_CUDA_CHECK(cudaEventRecord(events_[eventIndex++], stream_));
+      if (enqueued) PBVR_CUDA_CHECK(cudaEventRecord(events_[eventIndex++].get(), stream_.get()));
       stageEnds.push_back(eventIndex - 1);
     };
     mark(nullptr);
@@ -112,8 +107,8 @@ class CudaBackend final : public Backend {
       copyToDevice(scalar_, scene.scalar());
       copyToDevice(tets_, scene.tets());
       copyToDevice(volume_, scene.cellVolume());
-      packKernel<<<blocksFor(points), kBlock, 0, stream_>>>(px_.data(), py_.data(), pz_.data(),
-                                                            scalar_.data(), points, packed_.data());
+      packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(
+          px_.data(), py_.data(), pz_.data(), scalar_.data(), points, packed_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
       uploadedScene_ = scene.id();
       mark("upload");
@@ -129,8 +124,8 @@ class CudaBackend final : public Backend {
     const int gridCells = blocksFor(cells);
 
     if (plan.classification == kPre) {
-      classifyKernel<<<blocksFor(points), kBlock, 0, stream_>>>(tf, scalar_.data(), points,
-                                                                vertexColor_.data());
+      classifyKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(tf, scalar_.data(), points,
+                                                                      vertexColor_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
       mark("classify");
     }
@@ -149,11 +144,11 @@ class CudaBackend final : public Backend {
     const bool countsHeld = meansHeld && cache_.countsValid(inputs, plan.seed, plan.particleBudget);
     if (!boundsHeld) {
       cache_.invalidate();
-      PBVR_CUDA_CHECK(
-          cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long), stream_));
-      boundKernel<<<gridCells, kBlock, 0, stream_>>>(view, particleFrame, volume_.data(),
-                                                     plan.candidatesPerBoundVolume,
-                                                     cellBound_.data(), totals_.data() + kBoundSum);
+      PBVR_CUDA_CHECK(cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long),
+                                      stream_.get()));
+      boundKernel<<<gridCells, kBlock, 0, stream_.get()>>>(
+          view, particleFrame, volume_.data(), plan.candidatesPerBoundVolume, cellBound_.data(),
+          totals_.data() + kBoundSum);
       PBVR_CUDA_CHECK(cudaGetLastError());
     }
     if (!meansHeld) {
@@ -162,8 +157,9 @@ class CudaBackend final : public Backend {
       PBVR_CUDA_CHECK(cub::DeviceSelect::If(
           selectTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
           liveCells_.data(), totals_.data() + kLiveCount, cells,
-          HasMean{volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume}, stream_));
-      liveMeansKernel<<<gridCells, kBlock, 0, stream_>>>(
+          HasMean{volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume},
+          stream_.get()));
+      liveMeansKernel<<<gridCells, kBlock, 0, stream_.get()>>>(
           plan.density, liveCells_.data(), totals_.data() + kLiveCount, volume_.data(),
           cellBound_.data(), plan.candidatesPerBoundVolume, totals_.data() + kBoundSum,
           plan.particleBudget, liveMeans_.data());
@@ -183,7 +179,7 @@ class CudaBackend final : public Backend {
       PBVR_CUDA_CHECK(cudaMemsetAsync(
           totals_.data() + kEmitted, 0,
           ((countsHeld ? kCountWords : kBoundSum) - kEmitted) * sizeof(unsigned long long),
-          stream_));
+          stream_.get()));
     countersEmptied_ = false;
     unsigned long long* counts = totals_.data() + countWords(countPair_);
     const SlotCounter counter = SlotCounter::forCells(cells);
@@ -191,7 +187,7 @@ class CudaBackend final : public Backend {
       // Until the frame that compacts them ends, the host does not know how
       // many cells are live: that frame's grid is sized for all.
       const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
-      drawCountsKernel<<<blocksFor(countItems), kBlock, 0, stream_>>>(
+      drawCountsKernel<<<blocksFor(countItems), kBlock, 0, stream_.get()>>>(
           liveMeans_.data(), liveCells_.data(), plan.seed, counter,
           static_cast<std::int64_t>(std::min(slotCells_.capacity(), offsets_.capacity() - 1)),
           slotCells_.data(), offsets_.data(), totals_.data() + kLiveCount, counts);
@@ -205,13 +201,13 @@ class CudaBackend final : public Backend {
     if (emptyKeys_ < plan.subpixelCount()) {
       PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
                                       plan.subpixelCount() * sizeof(std::uint64_t),
-                                      stream_));  // all bits set = kEmptyKey
+                                      stream_.get()));  // all bits set = kEmptyKey
       clearEnqueued = true;
     }
     emptyKeys_ = 0;
     if (++tileStamp_ == 0) {  // wrapped around: no stamp may be mistaken for this frame's
-      PBVR_CUDA_CHECK(cudaMemsetAsync(tileStamps_.data(), 0,
-                                      tileStamps_.capacity() * sizeof(std::uint32_t), stream_));
+      PBVR_CUDA_CHECK(cudaMemsetAsync(
+          tileStamps_.data(), 0, tileStamps_.capacity() * sizeof(std::uint32_t), stream_.get()));
       tileStamp_ = 1;
       clearEnqueued = true;
     }
@@ -219,7 +215,7 @@ class CudaBackend final : public Backend {
     mark("clear", clearEnqueued);
 
     kGenerateKernels[plan.classification][plan.density]<<<
-        generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_>>>(
+        generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_.get()>>>(
         view, particleFrame, counter, slotCells_.data(), offsets_.data(), keys_.data(), marks,
         counts, totals_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -236,32 +232,32 @@ class CudaBackend final : public Backend {
     const bool keepEmpty = written_.precedes(written);
     const dim3 block2d(16, 16);
     const dim3 grid2d((plan.width + 15) / 16, (plan.height + 15) / 16);
-    superimposeKernel<<<grid2d, block2d, 0, stream_>>>(keys_.data(), superimpose, marks, keepEmpty,
-                                                       written.target, totals_.data(), countPair_,
-                                                       mappedTotals_);
+    superimposeKernel<<<grid2d, block2d, 0, stream_.get()>>>(
+        keys_.data(), superimpose, marks, keepEmpty, written.target, totals_.data(), countPair_,
+        hostTotals_.device());
     PBVR_CUDA_CHECK(cudaGetLastError());
     mark("superimpose");
     if (plan.gaussian) {
-      gaussianKernel<<<grid2d, block2d, 0, stream_>>>(unfiltered_.data(), plan.width, plan.height,
-                                                      image_.data());
+      gaussianKernel<<<grid2d, block2d, 0, stream_.get()>>>(unfiltered_.data(), plan.width,
+                                                            plan.height, image_.data());
       PBVR_CUDA_CHECK(cudaGetLastError());
       mark("gaussian");
     }
 
     if (toHost)
-      PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_, image_.data(), pixels * sizeof(Rgba),
-                                      cudaMemcpyDeviceToHost, stream_));
+      PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_.data(), image_.data(), pixels * sizeof(Rgba),
+                                      cudaMemcpyDeviceToHost, stream_.get()));
     mark("download", toHost);
-    PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_.get()));
     emptyKeys_ = plan.subpixelCount();
     written_ = written;
     countersEmptied_ = true;
     if (!boundsHeld) cache_.boundsMade(inputs);
     if (!meansHeld) {
       cache_.meansMade(plan.particleBudget);
-      hostLiveCount_ = static_cast<std::int64_t>(hostTotals_[kLiveCount]);
+      hostLiveCount_ = static_cast<std::int64_t>(hostTotals_.host()[kLiveCount]);
     }
-    if (hostTotals_[countWords(countPair_) + kCountsOverflowed] != 0)  // counts not kept
+    if (hostTotals_.host()[countWords(countPair_) + kCountsOverflowed] != 0)  // counts not kept
       throw InvalidArgumentError(
           "the frame draws more than 2^" + std::to_string(counter.candidateBits) +
           " candidates, more than the CUDA backend can lay out for a mesh of " +
@@ -275,7 +271,8 @@ class CudaBackend final : public Backend {
       Rgba* destination = frame.image.pixels.data();
       parallelFor(std::min(kCopyThreads, resolveThreadCount(0)), static_cast<std::int64_t>(pixels),
                   1 << 16, [&](std::int64_t begin, std::int64_t end) {
-                    std::copy(hostImage_ + begin, hostImage_ + end, destination + begin);
+                    std::copy(hostImage_.data() + begin, hostImage_.data() + end,
+                              destination + begin);
                   });
       hostCopyMs_ =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - copyStart)
@@ -287,18 +284,19 @@ class CudaBackend final : public Backend {
     for (std::size_t i = 0; i < stageNames.size(); ++i) {
       float ms = 0.0f;
       if (stageEnds[i + 1] != stageEnds[i])
-        PBVR_CUDA_CHECK(
-            cudaEventElapsedTime(&ms, events_[stageEnds[i]], events_[stageEnds[i + 1]]));
+        PBVR_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[stageEnds[i]].get(),
+                                             events_[stageEnds[i + 1]].get()));
       frame.stats.stageMs.emplace_back(stageNames[i], ms);
     }
     if (toHost && plan.stageTimes)
       frame.stats.stageMs.emplace_back("host_copy", hostCopyMs_);  // pinned -> image
     frame.stats.budgetReused = countsHeld;
-    frame.stats.particlesGenerated = hostTotals_[kGenerated];
-    frame.stats.particlesEmitted = hostTotals_[kEmitted];
-    frame.stats.particlesProjected = hostTotals_[kProjected];
-    frame.stats.particlesCulled = hostTotals_[kCulled];
-    frame.stats.expectedCandidates = fixedTotal(hostTotals_[kBoundSum], hostTotals_[kBoundSum + 1]);
+    frame.stats.particlesGenerated = hostTotals_.host()[kGenerated];
+    frame.stats.particlesEmitted = hostTotals_.host()[kEmitted];
+    frame.stats.particlesProjected = hostTotals_.host()[kProjected];
+    frame.stats.particlesCulled = hostTotals_.host()[kCulled];
+    frame.stats.expectedCandidates =
+        fixedTotal(hostTotals_.host()[kBoundSum], hostTotals_.host()[kBoundSum + 1]);
     frame.stats.densityScale =
         plan.density == kOpacityDensity
             ? budgetScale(frame.stats.expectedCandidates, plan.particleBudget)
@@ -324,7 +322,7 @@ class CudaBackend final : public Backend {
   void copyToDevice(DeviceBuffer<T>& buffer, const std::vector<T>& values) {
     buffer.reserve(values.size());
     PBVR_CUDA_CHECK(cudaMemcpyAsync(buffer.data(), values.data(), values.size() * sizeof(T),
-                                    cudaMemcpyHostToDevice, stream_));
+                                    cudaMemcpyHostToDevice, stream_.get()));
   }
 
   /// Estimates what the frame will allocate, refuses it with a clear message
@@ -373,7 +371,7 @@ class CudaBackend final : public Backend {
     if (tileStamps_.growthBytes(tiles) > 0) {
       tileStamps_.reserve(tiles);
       PBVR_CUDA_CHECK(
-          cudaMemsetAsync(tileStamps_.data(), 0, tiles * sizeof(std::uint32_t), stream_));
+          cudaMemsetAsync(tileStamps_.data(), 0, tiles * sizeof(std::uint32_t), stream_.get()));
       tileStamp_ = 0;
     }
     liveCells_.reserve(cells);
@@ -387,24 +385,13 @@ class CudaBackend final : public Backend {
     totals_.reserve(kTotals);
     cellBound_.reserve(cells);
     if (upload) packed_.reserve(points);
-    if (plan.imageOnHost && pixels > hostPixels_) {
-      if (hostImage_ != nullptr) PBVR_CUDA_CHECK(cudaFreeHost(hostImage_));
-      hostImage_ = nullptr;
-      hostPixels_ = 0;
-      if (cudaMallocHost(&hostImage_, pixels * sizeof(Rgba)) != cudaSuccess) {
-        cudaGetLastError();
-        hostImage_ = nullptr;
-        throw OutOfMemoryError("the image needs " + mib(pixels * sizeof(Rgba)) +
-                               " of pinned host memory, which could not be allocated");
-      }
-      hostPixels_ = pixels;
-    }
+    if (plan.imageOnHost && !hostImage_.tryReserve(pixels))
+      throw OutOfMemoryError("the image needs " + mib(pixels * sizeof(Rgba)) +
+                             " of pinned host memory, which could not be allocated");
   }
 
   int device_ = 0;
   cudaDeviceProp properties_{};
-  cudaStream_t stream_ = nullptr;
-  cudaEvent_t events_[12] = {};
   std::uint64_t uploadedScene_ = 0;
   DeviceBuffer<float> px_, py_, pz_, scalar_;
   DeviceBuffer<std::int32_t> tets_;
@@ -428,16 +415,18 @@ class CudaBackend final : public Backend {
   std::size_t selectBytes_ = 0;  // for selectCells_ cells
   std::int64_t selectCells_ = -1;
   DeviceBuffer<unsigned long long> totals_;
-  std::uint64_t* hostTotals_ = nullptr;    // pinned, mapped
-  std::uint64_t* mappedTotals_ = nullptr;  // hostTotals_ as the device sees it
-  WrittenImage written_;                   // by the last frame that completed
-  std::vector<Rgba> uploadedTf_;           // what tf_ holds
+  WrittenImage written_;          // by the last frame that completed
+  std::vector<Rgba> uploadedTf_;  // what tf_ holds
   DeviceBuffer<PackedPoint> packed_;
   BudgetCache cache_;
   int generateBlocks_[3][2] = {};  // per mode: as many as are resident at once
   double hostCopyMs_ = 0.0;
-  Rgba* hostImage_ = nullptr;
-  std::size_t hostPixels_ = 0;
+  // Members are released in reverse: the events, the pinned memory and the
+  // stream before the device buffers.
+  CudaStream stream_;
+  MappedHostArray<std::uint64_t> hostTotals_;  // the frame's totals, mapped
+  PinnedBuffer<Rgba> hostImage_;               // the download's target
+  std::array<CudaEvent, 12> events_;
 };
 
 }  // namespace

@@ -1,9 +1,11 @@
-// pbvr: a grow-only device allocation owned on the host side.
+// pbvr: a grow-only device allocation owned on the host side. Move-only;
+// the destructor never throws (it ignores the status of cudaFree).
 #pragma once
 
 #include <cuda_runtime.h>
 
 #include <cstddef>
+#include <utility>
 
 #include "cuda/cuda_check.hpp"
 
@@ -15,6 +17,16 @@ class DeviceBuffer {
   DeviceBuffer() = default;
   DeviceBuffer(const DeviceBuffer&) = delete;
   DeviceBuffer& operator=(const DeviceBuffer&) = delete;
+  DeviceBuffer(DeviceBuffer&& other) noexcept
+      : data_(std::exchange(other.data_, nullptr)), capacity_(std::exchange(other.capacity_, 0)) {}
+  DeviceBuffer& operator=(DeviceBuffer&& other) noexcept {
+    if (this != &other) {
+      if (data_ != nullptr) cudaFree(data_);  // a move must not throw
+      data_ = std::exchange(other.data_, nullptr);
+      capacity_ = std::exchange(other.capacity_, 0);
+    }
+    return *this;
+  }
   ~DeviceBuffer() {
     if (data_ != nullptr) cudaFree(data_);  // a destructor must not throw
   }
