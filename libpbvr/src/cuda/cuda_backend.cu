@@ -1,13 +1,16 @@
 // pbvr: the CUDA backend: buffers, the frame's kernels in order, what it
 // keeps from frame to frame, and the frame's totals and timings. The kernels
 // are defined in the .cuh files of this folder, which only this file
-// includes (scene_kernels, budget_kernels, generate_kernel, image_kernels).
+// includes (scene_kernels, budget_kernels, generate_kernel, image_kernels);
+// the runtime's handles are owned by the types of cuda_handles.hpp,
+// host_memory.hpp and device_buffer.hpp, and the stage timings kept by
+// stage_timer.hpp.
 #include <cuda_runtime.h>
 
 #include <thrust/iterator/counting_iterator.h>
 #include <cub/device/device_select.cuh>
 
-#include <array>
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -25,6 +28,7 @@
 #include "cuda/host_memory.hpp"
 #include "cuda/image_kernels.cuh"
 #include "cuda/scene_kernels.cuh"
+#include "cuda/stage_timer.hpp"
 #include "pbvr/error.hpp"
 
 namespace pbvr::detail {
@@ -37,32 +41,19 @@ std::string mib(std::size_t bytes) {
   return std::to_string(bytes / (1024 * 1024)) + " MiB";
 }
 
+/// Which parts of the budget the frame keeps from the frames before
+/// (budget_inputs.hpp); each implies the one before.
+struct BudgetHeld {
+  bool bounds = false, means = false, counts = false;
+};
+
 class CudaBackend final : public Backend {
  public:
   CudaBackend() {
     PBVR_CUDA_CHECK(cudaGetDevice(&device_));
     PBVR_CUDA_CHECK(cudaGetDeviceProperties(&properties_, device_));
-    // A build for other architectures has no code for this GPU: say so now,
-    // not at the first launch, so that Auto can fall back to the CPU.
-    cudaFuncAttributes attributes{};
-    if (const cudaError_t status = cudaFuncGetAttributes(&attributes, kGenerateKernels[0][0]);
-        status != cudaSuccess) {
-      cudaGetLastError();
-      throw BackendUnavailableError(std::string("the CUDA backend has no code for this GPU (") +
-                                    properties_.name + ", compute capability " +
-                                    std::to_string(properties_.major) + "." +
-                                    std::to_string(properties_.minor) +
-                                    "); rebuild with CMAKE_CUDA_ARCHITECTURES including it (" +
-                                    cudaGetErrorString(status) + ")");
-    }
-    // A persistent grid for generation: as many blocks as are resident at once.
-    for (int c = 0; c < 3; ++c)
-      for (int d = 0; d < 2; ++d) {
-        int perSm = 0;
-        PBVR_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
-            &perSm, kGenerateKernels[c][d], kGenerateBlock, 0));
-        generateBlocks_[c][d] = std::max(perSm, 1) * properties_.multiProcessorCount;
-      }
+    requireCodeForDevice();
+    sizeGenerateGrids();
     // The solver that shares the GPU keeps priority: render on the lowest.
     int leastPriority = 0, greatestPriority = 0;
     PBVR_CUDA_CHECK(cudaDeviceGetStreamPriorityRange(&leastPriority, &greatestPriority));
@@ -74,298 +65,91 @@ class CudaBackend final : public Backend {
 
   BackendKind kind() const override { return BackendKind::Cuda; }
 
+  /// The frame's stages in the stream, in order; the host waits for the GPU
+  /// once, after the download.
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
     frame.stats.device = properties_.name;
-    const std::int64_t cells = scene.cellCount();
-    const std::int64_t points = scene.pointCount();
-    const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
     const bool upload = scene.id() != uploadedScene_;
-    const bool toHost = plan.imageOnHost;
     reserveAll(scene, plan, upload);
-
-    // Each stage ends at an event; a stage that enqueued nothing ends at the
-    // one before and reports 0 ms, so that every frame lists the same stages
-    // without paying for events that time nothing (a short frame's host
-    // issues them while the GPU waits). Untimed frames record none.
-    std::vector<const char*> stageNames;
-    std::vector<int> stageEnds;
-    int eventIndex = 0;
-    auto mark = [&](const char* stage, bool enqueued = true) {
-      if (!plan.stageTimes) return;
-      if (stage != nullptr) stageNames.push_back(stage);
-      if (enqueued) PBVR_CUDA_CHECK(cudaEventRecord(events_[eventIndex++].get(), stream_.get()));
-      stageEnds.push_back(eventIndex - 1);
-    };
-    mark(nullptr);
-
+    StageTimer stages(plan.stageTimes, events_, stream_.get());
     if (upload) {
-      cache_.invalidate();
-      uploadedScene_ = 0;
-      copyToDevice(px_, scene.px());
-      copyToDevice(py_, scene.py());
-      copyToDevice(pz_, scene.pz());
-      copyToDevice(scalar_, scene.scalar());
-      copyToDevice(tets_, scene.tets());
-      copyToDevice(volume_, scene.cellVolume());
-      packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(
-          px_.data(), py_.data(), pz_.data(), scalar_.data(), points, packed_.data());
-      PBVR_CUDA_CHECK(cudaGetLastError());
-      uploadedScene_ = scene.id();
-      mark("upload");
+      uploadScene(scene);
+      stages.end("upload");
     }
-    // A pageable copy costs about 10 us; a TF that stays (camera moves,
-    // progressive frames) is not copied again.
-    if (*plan.tfTable != uploadedTf_) {
-      uploadedTf_.clear();
-      copyToDevice(tf_, *plan.tfTable);
-      uploadedTf_ = *plan.tfTable;
-    }
-    const TfView tf = plan.tfView(tf_.data());
-    const int gridCells = blocksFor(cells);
-
+    const TfView tf = uploadTf(plan);
     if (plan.classification == kPre) {
-      classifyKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(tf, scalar_.data(), points,
-                                                                      vertexColor_.data());
-      PBVR_CUDA_CHECK(cudaGetLastError());
-      mark("classify");
+      classify(tf, scene.pointCount());
+      stages.end("classify");
     }
-
-    const SceneView view{px_.data(),        py_.data(),     pz_.data(),
-                         tets_.data(),      scalar_.data(), vertexColor_.data(),
-                         cellBound_.data(), cells,          packed_.data()};
+    const SceneView view = sceneView(scene.cellCount());
     const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
                                       plan.density};
-    // Bounds, live cells with their means, counts and prefix sum: each kept
-    // while its inputs stay (budget_inputs.hpp); a camera move in paper mode
-    // reuses all of them, a new seed only the first two.
     const BoundInputs inputs = BoundInputs::of(scene, plan);
-    const bool boundsHeld = cache_.boundsValid(inputs);
-    const bool meansHeld = cache_.meansValid(inputs, plan.particleBudget);
-    const bool countsHeld = meansHeld && cache_.countsValid(inputs, plan.seed, plan.particleBudget);
-    if (!boundsHeld) {
-      cache_.invalidate();
-      PBVR_CUDA_CHECK(cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long),
-                                      stream_.get()));
-      boundKernel<<<gridCells, kBlock, 0, stream_.get()>>>(
-          view, particleFrame, volume_.data(), plan.candidatesPerBoundVolume, cellBound_.data(),
-          totals_.data() + kBoundSum);
-      PBVR_CUDA_CHECK(cudaGetLastError());
-    }
-    if (!meansHeld) {
-      cache_.invalidateMeans();
-      std::size_t selectBytes = selectBytes_;
-      PBVR_CUDA_CHECK(cub::DeviceSelect::If(
-          selectTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
-          liveCells_.data(), totals_.data() + kLiveCount, cells,
-          HasMean{volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume},
-          stream_.get()));
-      liveMeansKernel<<<gridCells, kBlock, 0, stream_.get()>>>(
-          plan.density, liveCells_.data(), totals_.data() + kLiveCount, volume_.data(),
-          cellBound_.data(), plan.candidatesPerBoundVolume, totals_.data() + kBoundSum,
-          plan.particleBudget, liveMeans_.data());
-      PBVR_CUDA_CHECK(cudaGetLastError());
-    }
-    // The generate kernel's counters start at zero, and so do the count words
-    // when the counts are drawn anew: as the last frame's superimpose left
-    // them, or (after a frame that failed, and at the first) from a memset.
-    // The cache forgets the old counts before their pair is given up, so that
-    // no later frame can take them as held after this one fails.
-    if (!countsHeld) {
-      cache_.invalidateCounts();
-      countPair_ = 1 - countPair_;
-    }
-    const bool budgetEnqueued = !countsHeld || !countersEmptied_;
-    if (!countersEmptied_)
-      PBVR_CUDA_CHECK(cudaMemsetAsync(
-          totals_.data() + kEmitted, 0,
-          ((countsHeld ? kCountWords : kBoundSum) - kEmitted) * sizeof(unsigned long long),
-          stream_.get()));
-    countersEmptied_ = false;
-    unsigned long long* counts = totals_.data() + countWords(countPair_);
-    const SlotCounter counter = SlotCounter::forCells(cells);
-    if (!countsHeld) {
-      // Until the frame that compacts them ends, the host does not know how
-      // many cells are live: that frame's grid is sized for all.
-      const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
-      drawCountsKernel<<<blocksFor(countItems), kBlock, 0, stream_.get()>>>(
-          liveMeans_.data(), liveCells_.data(), plan.seed, counter,
-          static_cast<std::int64_t>(std::min(slotCells_.capacity(), offsets_.capacity() - 1)),
-          slotCells_.data(), offsets_.data(), totals_.data() + kLiveCount, counts);
-      PBVR_CUDA_CHECK(cudaGetLastError());
-    }
-    mark("budget", budgetEnqueued);
-
-    // The previous frame's superimpose left its subpixels empty; clear only
-    // what it did not cover (a new or larger buffer, or a frame that failed).
-    bool clearEnqueued = false;
-    if (emptyKeys_ < plan.subpixelCount()) {
-      PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
-                                      plan.subpixelCount() * sizeof(std::uint64_t),
-                                      stream_.get()));  // all bits set = kEmptyKey
-      clearEnqueued = true;
-    }
-    emptyKeys_ = 0;
-    if (++tileStamp_ == 0) {  // wrapped around: no stamp may be mistaken for this frame's
-      PBVR_CUDA_CHECK(cudaMemsetAsync(
-          tileStamps_.data(), 0, tileStamps_.capacity() * sizeof(std::uint32_t), stream_.get()));
-      tileStamp_ = 1;
-      clearEnqueued = true;
-    }
-    const TileMarks marks{tileStamps_.data(), tileStamp_, tilesX(plan)};
-    mark("clear", clearEnqueued);
-
-    kGenerateKernels[plan.classification][plan.density]<<<
-        generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_.get()>>>(
-        view, particleFrame, counter, slotCells_.data(), offsets_.data(), keys_.data(), marks,
-        counts, totals_.data());
-    PBVR_CUDA_CHECK(cudaGetLastError());
-    mark("generate");
-
-    SuperimposeView superimpose = plan.superimpose;
-    superimpose.tf = tf;
-    const WrittenImage written{plan.gaussian ? unfiltered_.data() : image_.data(),
-                               plan.width,
-                               plan.height,
-                               plan.level,
-                               emptyPixel(superimpose),
-                               tileStamp_};
-    const bool keepEmpty = written_.precedes(written);
-    const dim3 block2d(16, 16);
-    const dim3 grid2d((plan.width + 15) / 16, (plan.height + 15) / 16);
-    superimposeKernel<<<grid2d, block2d, 0, stream_.get()>>>(
-        keys_.data(), superimpose, marks, keepEmpty, written.target, totals_.data(), countPair_,
-        hostTotals_.device());
-    PBVR_CUDA_CHECK(cudaGetLastError());
-    mark("superimpose");
+    const BudgetHeld held = heldBudget(inputs, plan);
+    const SlotCounter counter = SlotCounter::forCells(scene.cellCount());
+    stages.end("budget", budget(view, particleFrame, plan, held, counter));
+    stages.end("clear", clearSubpixels(plan));
+    const TileMarks marks = tileMarks(plan);
+    generate(view, particleFrame, plan, counter, marks);
+    stages.end("generate");
+    const WrittenImage written = superimpose(plan, tf, marks);
+    stages.end("superimpose");
     if (plan.gaussian) {
-      gaussianKernel<<<grid2d, block2d, 0, stream_.get()>>>(unfiltered_.data(), plan.width,
-                                                            plan.height, image_.data());
-      PBVR_CUDA_CHECK(cudaGetLastError());
-      mark("gaussian");
+      gaussian(plan);
+      stages.end("gaussian");
     }
-
-    if (toHost)
-      PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_.data(), image_.data(), pixels * sizeof(Rgba),
-                                      cudaMemcpyDeviceToHost, stream_.get()));
-    mark("download", toHost);
+    stages.end("download", download(plan));
     PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_.get()));
-    emptyKeys_ = plan.subpixelCount();
-    written_ = written;
-    countersEmptied_ = true;
-    if (!boundsHeld) cache_.boundsMade(inputs);
-    if (!meansHeld) {
-      cache_.meansMade(plan.particleBudget);
-      hostLiveCount_ = static_cast<std::int64_t>(hostTotals_.host()[kLiveCount]);
-    }
-    if (hostTotals_.host()[countWords(countPair_) + kCountsOverflowed] != 0)  // counts not kept
-      throw InvalidArgumentError(
-          "the frame draws more than 2^" + std::to_string(counter.candidateBits) +
-          " candidates, more than the CUDA backend can lay out for a mesh of " +
-          std::to_string(cells) + " cells; lower the particle budget or the density");
-    if (!countsHeld) cache_.countsMade(plan.seed, plan.particleBudget);
-
-    if (toHost) {
-      // One host thread copies about 10 GB/s, which for a 1200x800 float image
-      // costs more than the whole GPU frame; several threads share the copy.
-      const auto copyStart = std::chrono::steady_clock::now();
-      Rgba* destination = frame.image.pixels.data();
-      parallelFor(std::min(kCopyThreads, resolveThreadCount(0)), static_cast<std::int64_t>(pixels),
-                  1 << 16, [&](std::int64_t begin, std::int64_t end) {
-                    std::copy(hostImage_.data() + begin, hostImage_.data() + end,
-                              destination + begin);
-                  });
-      hostCopyMs_ =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - copyStart)
-              .count();
-    } else {
-      frame.devicePixels = image_.data();
-    }
-
-    for (std::size_t i = 0; i < stageNames.size(); ++i) {
-      float ms = 0.0f;
-      if (stageEnds[i + 1] != stageEnds[i])
-        PBVR_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[stageEnds[i]].get(),
-                                             events_[stageEnds[i + 1]].get()));
-      frame.stats.stageMs.emplace_back(stageNames[i], ms);
-    }
-    if (toHost && plan.stageTimes)
-      frame.stats.stageMs.emplace_back("host_copy", hostCopyMs_);  // pinned -> image
-    frame.stats.budgetReused = countsHeld;
-    frame.stats.particlesGenerated = hostTotals_.host()[kGenerated];
-    frame.stats.particlesEmitted = hostTotals_.host()[kEmitted];
-    frame.stats.particlesProjected = hostTotals_.host()[kProjected];
-    frame.stats.particlesCulled = hostTotals_.host()[kCulled];
-    frame.stats.expectedCandidates =
-        fixedTotal(hostTotals_.host()[kBoundSum], hostTotals_.host()[kBoundSum + 1]);
-    frame.stats.densityScale =
-        plan.density == kOpacityDensity
-            ? budgetScale(frame.stats.expectedCandidates, plan.particleBudget)
-            : 1.0;
+    frameCompleted(plan, inputs, held, written, counter, scene.cellCount());
+    const double hostCopyMs = deliverImage(plan, frame);
+    stages.report(frame.stats.stageMs);
+    if (plan.imageOnHost && plan.stageTimes)
+      frame.stats.stageMs.emplace_back("host_copy", hostCopyMs);  // pinned -> image
+    reportTotals(plan, held, frame.stats);
   }
 
  private:
-  int blocksFor(std::int64_t n) const {
-    const std::int64_t blocks = (n + kBlock - 1) / kBlock;
-    return static_cast<int>(
-        std::min<std::int64_t>(std::max<std::int64_t>(blocks, 1), persistentBlocks()));
-  }
-  int persistentBlocks() const { return properties_.multiProcessorCount * 8; }
-  static int tilesX(const FramePlan& plan) {
-    return ((plan.width * plan.level - 1) >> kTileShift) + 1;
-  }
-  static std::size_t tileCount(const FramePlan& plan) {
-    return static_cast<std::size_t>(tilesX(plan)) *
-           static_cast<std::size_t>(((plan.height * plan.level - 1) >> kTileShift) + 1);
+  // --- Construction ---
+
+  /// A build for other architectures has no code for this GPU: say so now,
+  /// not at the first launch, so that Auto can fall back to the CPU.
+  void requireCodeForDevice() const {
+    cudaFuncAttributes attributes{};
+    if (const cudaError_t status = cudaFuncGetAttributes(&attributes, kGenerateKernels[0][0]);
+        status != cudaSuccess) {
+      cudaGetLastError();
+      throw BackendUnavailableError(std::string("the CUDA backend has no code for this GPU (") +
+                                    properties_.name + ", compute capability " +
+                                    std::to_string(properties_.major) + "." +
+                                    std::to_string(properties_.minor) +
+                                    "); rebuild with CMAKE_CUDA_ARCHITECTURES including it (" +
+                                    cudaGetErrorString(status) + ")");
+    }
   }
 
-  template <typename T>
-  void copyToDevice(DeviceBuffer<T>& buffer, const std::vector<T>& values) {
-    buffer.reserve(values.size());
-    PBVR_CUDA_CHECK(cudaMemcpyAsync(buffer.data(), values.data(), values.size() * sizeof(T),
-                                    cudaMemcpyHostToDevice, stream_.get()));
+  /// A persistent grid for generation: as many blocks as are resident at once.
+  void sizeGenerateGrids() {
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 2; ++d) {
+        int perSm = 0;
+        PBVR_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+            &perSm, kGenerateKernels[c][d], kGenerateBlock, 0));
+        generateBlocks_[c][d] = std::max(perSm, 1) * properties_.multiProcessorCount;
+      }
   }
+
+  // --- Memory, before the frame enqueues anything ---
 
   /// Estimates what the frame will allocate, refuses it with a clear message
   /// when it does not fit, then allocates.
   void reserveAll(const Scene& scene, const FramePlan& plan, bool upload) {
     const auto cells = static_cast<std::size_t>(scene.cellCount());
     const auto points = static_cast<std::size_t>(scene.pointCount());
-    const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
-    // The selection's temporary storage depends only on the cell count; the
-    // query costs host time in every frame of a short one.
-    if (scene.cellCount() != selectCells_) {
-      selectBytes_ = 0;
-      PBVR_CUDA_CHECK(cub::DeviceSelect::If(
-          nullptr, selectBytes_, thrust::counting_iterator<std::int64_t>(0),
-          static_cast<std::int64_t*>(nullptr), static_cast<unsigned long long*>(nullptr),
-          scene.cellCount(), HasMean{nullptr, nullptr, 0.0}));
-      selectCells_ = scene.cellCount();
-    }
-    const std::size_t selectBytes = selectBytes_;
-    const std::size_t keyBytes = keys_.growthBytes(plan.subpixelCount());
+    const std::size_t pixels = pixelCount(plan);
+    const std::size_t selectBytes = selectionBytes(scene.cellCount());
     const std::size_t tiles = tileCount(plan);
     const std::size_t slots = cells;  // one for each cell that draws (SlotCounter)
-    std::size_t needed = keyBytes + liveCells_.growthBytes(cells) + liveMeans_.growthBytes(cells) +
-                         slotCells_.growthBytes(slots) + offsets_.growthBytes(slots + 1) +
-                         tileStamps_.growthBytes(tiles) + selectTemp_.growthBytes(selectBytes) +
-                         image_.growthBytes(pixels) +
-                         (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
-                         (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
-                         tf_.growthBytes(plan.tfTable->size()) + cellBound_.growthBytes(cells);
-    if (upload)
-      needed += 4 * sizeof(float) * points + packed_.growthBytes(points) +
-                4 * sizeof(std::int32_t) * cells + sizeof(double) * cells;
-    if (needed > 0) {
-      std::size_t freeBytes = 0, totalBytes = 0;
-      PBVR_CUDA_CHECK(cudaMemGetInfo(&freeBytes, &totalBytes));
-      if (needed > freeBytes)
-        throw OutOfMemoryError("the frame needs " + mib(needed) +
-                               " more GPU memory (subpixel buffer " + std::to_string(plan.width) +
-                               "x" + std::to_string(plan.height) + " at level " +
-                               std::to_string(plan.level) + ": " + mib(plan.subpixelCount() * 8) +
-                               "), but only " + mib(freeBytes) + " of " + mib(totalBytes) +
-                               " are free; lower the image size or the subpixel level");
-    }
+    requireFreeMemory(growthBytes(scene, plan, upload, selectBytes), plan);
     if (keys_.growthBytes(plan.subpixelCount()) > 0) emptyKeys_ = 0;
     keys_.reserve(plan.subpixelCount());
     if (tileStamps_.growthBytes(tiles) > 0) {
@@ -390,8 +174,337 @@ class CudaBackend final : public Backend {
                              " of pinned host memory, which could not be allocated");
   }
 
+  /// The selection's temporary storage depends only on the cell count; the
+  /// query costs host time in every frame of a short one.
+  std::size_t selectionBytes(std::int64_t cells) {
+    if (cells != selectCells_) {
+      selectBytes_ = 0;
+      PBVR_CUDA_CHECK(cub::DeviceSelect::If(
+          nullptr, selectBytes_, thrust::counting_iterator<std::int64_t>(0),
+          static_cast<std::int64_t*>(nullptr), static_cast<unsigned long long*>(nullptr), cells,
+          HasMean{nullptr, nullptr, 0.0}));
+      selectCells_ = cells;
+    }
+    return selectBytes_;
+  }
+
+  /// GPU memory that reserveAll newly allocates.
+  std::size_t growthBytes(const Scene& scene, const FramePlan& plan, bool upload,
+                          std::size_t selectBytes) const {
+    const auto cells = static_cast<std::size_t>(scene.cellCount());
+    const auto points = static_cast<std::size_t>(scene.pointCount());
+    const std::size_t pixels = pixelCount(plan);
+    const std::size_t slots = cells;
+    std::size_t needed = keys_.growthBytes(plan.subpixelCount()) + liveCells_.growthBytes(cells) +
+                         liveMeans_.growthBytes(cells) + slotCells_.growthBytes(slots) +
+                         offsets_.growthBytes(slots + 1) +
+                         tileStamps_.growthBytes(tileCount(plan)) +
+                         selectTemp_.growthBytes(selectBytes) + image_.growthBytes(pixels) +
+                         (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
+                         (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
+                         tf_.growthBytes(plan.tfTable->size()) + cellBound_.growthBytes(cells);
+    if (upload)
+      needed += 4 * sizeof(float) * points + packed_.growthBytes(points) +
+                4 * sizeof(std::int32_t) * cells + sizeof(double) * cells;
+    return needed;
+  }
+
+  void requireFreeMemory(std::size_t needed, const FramePlan& plan) const {
+    if (needed == 0) return;
+    std::size_t freeBytes = 0, totalBytes = 0;
+    PBVR_CUDA_CHECK(cudaMemGetInfo(&freeBytes, &totalBytes));
+    if (needed > freeBytes)
+      throw OutOfMemoryError("the frame needs " + mib(needed) +
+                             " more GPU memory (subpixel buffer " + std::to_string(plan.width) +
+                             "x" + std::to_string(plan.height) + " at level " +
+                             std::to_string(plan.level) + ": " + mib(plan.subpixelCount() * 8) +
+                             "), but only " + mib(freeBytes) + " of " + mib(totalBytes) +
+                             " are free; lower the image size or the subpixel level");
+  }
+
+  // --- The frame's stages, in the order render enqueues them ---
+
+  /// The scene's arrays, and its points packed for the cells' loads. The
+  /// budget held was the old scene's.
+  void uploadScene(const Scene& scene) {
+    const std::int64_t points = scene.pointCount();
+    cache_.invalidate();
+    uploadedScene_ = 0;
+    copyToDevice(px_, scene.px());
+    copyToDevice(py_, scene.py());
+    copyToDevice(pz_, scene.pz());
+    copyToDevice(scalar_, scene.scalar());
+    copyToDevice(tets_, scene.tets());
+    copyToDevice(volume_, scene.cellVolume());
+    packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(
+        px_.data(), py_.data(), pz_.data(), scalar_.data(), points, packed_.data());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+    uploadedScene_ = scene.id();
+  }
+
+  /// The TF for the kernels. A pageable copy costs about 10 us; a TF that
+  /// stays (camera moves, progressive frames) is not copied again.
+  TfView uploadTf(const FramePlan& plan) {
+    if (*plan.tfTable != uploadedTf_) {
+      uploadedTf_.clear();
+      copyToDevice(tf_, *plan.tfTable);
+      uploadedTf_ = *plan.tfTable;
+    }
+    return plan.tfView(tf_.data());
+  }
+
+  /// Pre-classification: the vertices' colours.
+  void classify(const TfView& tf, std::int64_t points) {
+    classifyKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(tf, scalar_.data(), points,
+                                                                    vertexColor_.data());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+  }
+
+  SceneView sceneView(std::int64_t cells) const {
+    const SceneView view{px_.data(),        py_.data(),     pz_.data(),
+                         tets_.data(),      scalar_.data(), vertexColor_.data(),
+                         cellBound_.data(), cells,          packed_.data()};
+    return view;
+  }
+
+  BudgetHeld heldBudget(const BoundInputs& inputs, const FramePlan& plan) const {
+    BudgetHeld held;
+    held.bounds = cache_.boundsValid(inputs);
+    held.means = cache_.meansValid(inputs, plan.particleBudget);
+    held.counts = held.means && cache_.countsValid(inputs, plan.seed, plan.particleBudget);
+    return held;
+  }
+
+  /// Bounds, live cells with their means, counts and prefix sum: each kept
+  /// while its inputs stay (budget_inputs.hpp); a camera move in paper mode
+  /// reuses all of them, a new seed only the first two. Returns whether it
+  /// enqueued work.
+  bool budget(const SceneView& view, const ParticleFrame& particleFrame, const FramePlan& plan,
+              const BudgetHeld& held, const SlotCounter& counter) {
+    if (!held.bounds) makeBounds(view, particleFrame, plan);
+    if (!held.means) makeMeans(plan, view.cellCount);
+    // The generate kernel's counters start at zero, and so do the count words
+    // when the counts are drawn anew: as the last frame's superimpose left
+    // them, or (after a frame that failed, and at the first) from a memset.
+    // The cache forgets the old counts before their pair is given up, so that
+    // no later frame can take them as held after this one fails.
+    if (!held.counts) {
+      cache_.invalidateCounts();
+      countPair_ = 1 - countPair_;
+    }
+    const bool enqueued = !held.counts || !countersEmptied_;
+    if (!countersEmptied_)
+      PBVR_CUDA_CHECK(cudaMemsetAsync(
+          totals_.data() + kEmitted, 0,
+          ((held.counts ? kCountWords : kBoundSum) - kEmitted) * sizeof(unsigned long long),
+          stream_.get()));
+    countersEmptied_ = false;
+    if (!held.counts) drawCounts(plan, held.means, counter, view.cellCount);
+    return enqueued;
+  }
+
+  /// The cells' bounds and the sum of their means.
+  void makeBounds(const SceneView& view, const ParticleFrame& particleFrame,
+                  const FramePlan& plan) {
+    cache_.invalidate();
+    PBVR_CUDA_CHECK(cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long),
+                                    stream_.get()));
+    boundKernel<<<blocksFor(view.cellCount), kBlock, 0, stream_.get()>>>(
+        view, particleFrame, volume_.data(), plan.candidatesPerBoundVolume, cellBound_.data(),
+        totals_.data() + kBoundSum);
+    PBVR_CUDA_CHECK(cudaGetLastError());
+  }
+
+  /// The live cells, compacted, and their means.
+  void makeMeans(const FramePlan& plan, std::int64_t cells) {
+    cache_.invalidateMeans();
+    std::size_t selectBytes = selectBytes_;
+    PBVR_CUDA_CHECK(cub::DeviceSelect::If(
+        selectTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
+        liveCells_.data(), totals_.data() + kLiveCount, cells,
+        HasMean{volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume}, stream_.get()));
+    liveMeansKernel<<<blocksFor(cells), kBlock, 0, stream_.get()>>>(
+        plan.density, liveCells_.data(), totals_.data() + kLiveCount, volume_.data(),
+        cellBound_.data(), plan.candidatesPerBoundVolume, totals_.data() + kBoundSum,
+        plan.particleBudget, liveMeans_.data());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+  }
+
+  /// The seed's counts, into the count words in use (empty).
+  void drawCounts(const FramePlan& plan, bool meansHeld, const SlotCounter& counter,
+                  std::int64_t cells) {
+    // Until the frame that compacts them ends, the host does not know how
+    // many cells are live: that frame's grid is sized for all.
+    const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
+    drawCountsKernel<<<blocksFor(countItems), kBlock, 0, stream_.get()>>>(
+        liveMeans_.data(), liveCells_.data(), plan.seed, counter,
+        static_cast<std::int64_t>(std::min(slotCells_.capacity(), offsets_.capacity() - 1)),
+        slotCells_.data(), offsets_.data(), totals_.data() + kLiveCount, countWordsInUse());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+  }
+
+  /// The previous frame's superimpose left its subpixels empty; clears only
+  /// what it did not cover (a new or larger buffer, or a frame that failed),
+  /// and the tiles' stamps when this frame's wraps around. Returns whether it
+  /// enqueued work.
+  bool clearSubpixels(const FramePlan& plan) {
+    bool enqueued = false;
+    if (emptyKeys_ < plan.subpixelCount()) {
+      PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
+                                      plan.subpixelCount() * sizeof(std::uint64_t),
+                                      stream_.get()));  // all bits set = kEmptyKey
+      enqueued = true;
+    }
+    emptyKeys_ = 0;
+    if (++tileStamp_ == 0) {  // wrapped around: no stamp may be mistaken for this frame's
+      PBVR_CUDA_CHECK(cudaMemsetAsync(
+          tileStamps_.data(), 0, tileStamps_.capacity() * sizeof(std::uint32_t), stream_.get()));
+      tileStamp_ = 1;
+      enqueued = true;
+    }
+    return enqueued;
+  }
+
+  TileMarks tileMarks(const FramePlan& plan) {
+    return {tileStamps_.data(), tileStamp_, tilesX(plan)};
+  }
+
+  /// Candidates generated, emitted and projected into the subpixel keys.
+  void generate(const SceneView& view, const ParticleFrame& particleFrame, const FramePlan& plan,
+                const SlotCounter& counter, const TileMarks& marks) {
+    kGenerateKernels[plan.classification][plan.density]<<<
+        generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_.get()>>>(
+        view, particleFrame, counter, slotCells_.data(), offsets_.data(), keys_.data(), marks,
+        countWordsInUse(), totals_.data());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+  }
+
+  /// The keys into the image (unfiltered, with the Gaussian), and the totals
+  /// to the host. Returns what it leaves in the image.
+  WrittenImage superimpose(const FramePlan& plan, const TfView& tf, const TileMarks& marks) {
+    SuperimposeView view = plan.superimpose;
+    view.tf = tf;
+    const WrittenImage written{plan.gaussian ? unfiltered_.data() : image_.data(),
+                               plan.width,
+                               plan.height,
+                               plan.level,
+                               emptyPixel(view),
+                               tileStamp_};
+    const bool keepEmpty = written_.precedes(written);
+    superimposeKernel<<<imageGrid(plan), imageBlock(), 0, stream_.get()>>>(
+        keys_.data(), view, marks, keepEmpty, written.target, totals_.data(), countPair_,
+        hostTotals_.device());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+    return written;
+  }
+
+  void gaussian(const FramePlan& plan) {
+    gaussianKernel<<<imageGrid(plan), imageBlock(), 0, stream_.get()>>>(
+        unfiltered_.data(), plan.width, plan.height, image_.data());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+  }
+
+  /// The image into pinned host memory, when the frame hands it to the host.
+  /// Returns whether it enqueued the copy.
+  bool download(const FramePlan& plan) {
+    if (!plan.imageOnHost) return false;
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_.data(), image_.data(),
+                                    pixelCount(plan) * sizeof(Rgba), cudaMemcpyDeviceToHost,
+                                    stream_.get()));
+    return true;
+  }
+
+  // --- After the stream has synchronized ---
+
+  /// What the frame leaves for the next ones. Throws when the counts
+  /// overflowed, which are then kept for none.
+  void frameCompleted(const FramePlan& plan, const BoundInputs& inputs, const BudgetHeld& held,
+                      const WrittenImage& written, const SlotCounter& counter, std::int64_t cells) {
+    emptyKeys_ = plan.subpixelCount();
+    written_ = written;
+    countersEmptied_ = true;
+    if (!held.bounds) cache_.boundsMade(inputs);
+    if (!held.means) {
+      cache_.meansMade(plan.particleBudget);
+      hostLiveCount_ = static_cast<std::int64_t>(hostTotals_.host()[kLiveCount]);
+    }
+    if (hostTotals_.host()[countWords(countPair_) + kCountsOverflowed] != 0)  // counts not kept
+      throw InvalidArgumentError(
+          "the frame draws more than 2^" + std::to_string(counter.candidateBits) +
+          " candidates, more than the CUDA backend can lay out for a mesh of " +
+          std::to_string(cells) + " cells; lower the particle budget or the density");
+    if (!held.counts) cache_.countsMade(plan.seed, plan.particleBudget);
+  }
+
+  /// Copies the image from pinned memory into frame.image and returns the
+  /// copy's milliseconds, or leaves it on the device (Frame::devicePixels).
+  double deliverImage(const FramePlan& plan, Frame& frame) {
+    if (!plan.imageOnHost) {
+      frame.devicePixels = image_.data();
+      return 0.0;
+    }
+    // One host thread copies about 10 GB/s, which for a 1200x800 float image
+    // costs more than the whole GPU frame; several threads share the copy.
+    const auto copyStart = std::chrono::steady_clock::now();
+    const Rgba* source = hostImage_.data();
+    Rgba* destination = frame.image.pixels.data();
+    parallelFor(std::min(kCopyThreads, resolveThreadCount(0)),
+                static_cast<std::int64_t>(pixelCount(plan)), 1 << 16,
+                [&](std::int64_t begin, std::int64_t end) {
+                  std::copy(source + begin, source + end, destination + begin);
+                });
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - copyStart)
+        .count();
+  }
+
+  /// The frame's counts, from the totals superimpose handed to the host.
+  void reportTotals(const FramePlan& plan, const BudgetHeld& held, FrameStats& stats) const {
+    const std::uint64_t* totals = hostTotals_.host();
+    stats.budgetReused = held.counts;
+    stats.particlesGenerated = totals[kGenerated];
+    stats.particlesEmitted = totals[kEmitted];
+    stats.particlesProjected = totals[kProjected];
+    stats.particlesCulled = totals[kCulled];
+    stats.expectedCandidates = fixedTotal(totals[kBoundSum], totals[kBoundSum + 1]);
+    stats.densityScale = plan.density == kOpacityDensity
+                             ? budgetScale(stats.expectedCandidates, plan.particleBudget)
+                             : 1.0;
+  }
+
+  // --- Helpers ---
+
+  int blocksFor(std::int64_t n) const {
+    const std::int64_t blocks = (n + kBlock - 1) / kBlock;
+    return static_cast<int>(
+        std::min<std::int64_t>(std::max<std::int64_t>(blocks, 1), persistentBlocks()));
+  }
+  int persistentBlocks() const { return properties_.multiProcessorCount * 8; }
+  static std::size_t pixelCount(const FramePlan& plan) {
+    return static_cast<std::size_t>(plan.width) * plan.height;
+  }
+  static dim3 imageBlock() { return dim3(16, 16); }
+  static dim3 imageGrid(const FramePlan& plan) {
+    return dim3((plan.width + 15) / 16, (plan.height + 15) / 16);
+  }
+  static int tilesX(const FramePlan& plan) {
+    return ((plan.width * plan.level - 1) >> kTileShift) + 1;
+  }
+  static std::size_t tileCount(const FramePlan& plan) {
+    return static_cast<std::size_t>(tilesX(plan)) *
+           static_cast<std::size_t>(((plan.height * plan.level - 1) >> kTileShift) + 1);
+  }
+  unsigned long long* countWordsInUse() { return totals_.data() + countWords(countPair_); }
+
+  template <typename T>
+  void copyToDevice(DeviceBuffer<T>& buffer, const std::vector<T>& values) {
+    buffer.reserve(values.size());
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(buffer.data(), values.data(), values.size() * sizeof(T),
+                                    cudaMemcpyHostToDevice, stream_.get()));
+  }
+
   int device_ = 0;
   cudaDeviceProp properties_{};
+  int generateBlocks_[3][2] = {};  // per mode: as many as are resident at once
   std::uint64_t uploadedScene_ = 0;
   DeviceBuffer<float> px_, py_, pz_, scalar_;
   DeviceBuffer<std::int32_t> tets_;
@@ -419,14 +532,12 @@ class CudaBackend final : public Backend {
   std::vector<Rgba> uploadedTf_;  // what tf_ holds
   DeviceBuffer<PackedPoint> packed_;
   BudgetCache cache_;
-  int generateBlocks_[3][2] = {};  // per mode: as many as are resident at once
-  double hostCopyMs_ = 0.0;
   // Members are released in reverse: the events, the pinned memory and the
   // stream before the device buffers.
   CudaStream stream_;
   MappedHostArray<std::uint64_t> hostTotals_;  // the frame's totals, mapped
   PinnedBuffer<Rgba> hostImage_;               // the download's target
-  std::array<CudaEvent, 12> events_;
+  StageEvents events_;
 };
 
 }  // namespace
