@@ -24,15 +24,6 @@ struct U8 {
   U8(std::uint32_t x) : v(_mm256_set1_epi32(static_cast<int>(x))) {}
   explicit U8(__m256i x) : v(x) {}
 };
-struct F8 {
-  using Mask = M8;
-  using Int = I8;
-  using Uint = U8;
-  __m256 v;
-  F8() = default;
-  F8(float x) : v(_mm256_set1_ps(x)) {}
-  explicit F8(__m256 x) : v(x) {}
-};
 struct DM4 {
   __m256d v;
 };
@@ -41,6 +32,24 @@ struct D4 {
   D4() = default;
   D4(double x) : v(_mm256_set1_pd(x)) {}
   explicit D4(__m256d x) : v(x) {}
+};
+struct F8 {
+  using Mask = M8;
+  using Int = I8;
+  using Uint = U8;
+  using Double = D4;  // the doubles of a quarter: two parts
+  static constexpr int kLanes = 8;
+  static constexpr int kParts = 2;
+  __m256 v;
+  F8() = default;
+  F8(float x) : v(_mm256_set1_ps(x)) {}
+  explicit F8(__m256 x) : v(x) {}
+  /// Lane k set where bit k is.
+  static M8 maskFromBits(unsigned bits) {
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    const __m256i set = _mm256_and_si256(_mm256_set1_epi32(static_cast<int>(bits)), bit);
+    return M8{_mm256_castsi256_ps(_mm256_cmpeq_epi32(set, bit))};
+  }
 };
 
 inline F8 operator+(F8 a, F8 b) {
@@ -163,6 +172,42 @@ inline void mulHiLo(U8 a, std::uint32_t m, U8& hi, U8& lo) {
   const __m256i odd = _mm256_mul_epu32(_mm256_srli_epi64(a.v, 32), factor);
   lo = U8{_mm256_blend_epi32(even, _mm256_slli_epi64(odd, 32), 0xAA)};
   hi = U8{_mm256_blend_epi32(_mm256_srli_epi64(even, 32), odd, 0xAA)};
+}
+
+inline __m128 quarter(__m256 v, int which) {
+  return which == 0 ? _mm256_castps256_ps128(v) : _mm256_extractf128_ps(v, 1);
+}
+inline __m128i quarter(__m256i v, int which) {
+  return which == 0 ? _mm256_castsi256_si128(v) : _mm256_extracti128_si256(v, 1);
+}
+/// Lanes [4 * which, 4 * which + 4) as doubles.
+inline D4 toDouble(F8 v, int which) {
+  return D4{_mm256_cvtps_pd(quarter(v.v, which))};
+}
+
+// Aligned stores of every lane.
+inline void store(float* out, F8 v) {
+  _mm256_store_ps(out, v.v);
+}
+inline void store(double* out, D4 v) {
+  _mm256_store_pd(out, v.v);
+}
+/// out[k] = high[k] << 32 | low[k].
+inline void storeWide(std::uint64_t* out, U8 low, U8 high) {
+  for (int q = 0; q < 2; ++q)
+    _mm256_store_si256(
+        reinterpret_cast<__m256i*>(out + 4 * q),
+        _mm256_or_si256(_mm256_slli_epi64(_mm256_cvtepu32_epi64(quarter(high.v, q)), 32),
+                        _mm256_cvtepu32_epi64(quarter(low.v, q))));
+}
+/// out[k] = row[k] * width + column[k], rows and columns non-negative.
+inline void storeRowMajor(std::uint64_t* out, I8 row, int width, I8 column) {
+  const __m256i wide = _mm256_set1_epi64x(width);
+  for (int q = 0; q < 2; ++q)
+    _mm256_store_si256(
+        reinterpret_cast<__m256i*>(out + 4 * q),
+        _mm256_add_epi64(_mm256_mul_epu32(_mm256_cvtepu32_epi64(quarter(row.v, q)), wide),
+                         _mm256_cvtepu32_epi64(quarter(column.v, q))));
 }
 
 inline F8 gatherLane(const float* table, I8 index, int stride) {

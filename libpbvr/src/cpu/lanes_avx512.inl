@@ -24,15 +24,6 @@ struct U16 {
   U16(std::uint32_t x) : v(_mm512_set1_epi32(static_cast<int>(x))) {}
   explicit U16(__m512i x) : v(x) {}
 };
-struct F16 {
-  using Mask = M16;
-  using Int = I16;
-  using Uint = U16;
-  __m512 v;
-  F16() = default;
-  F16(float x) : v(_mm512_set1_ps(x)) {}
-  explicit F16(__m512 x) : v(x) {}
-};
 struct DM8 {
   __mmask8 v;
 };
@@ -41,6 +32,20 @@ struct D8 {
   D8() = default;
   D8(double x) : v(_mm512_set1_pd(x)) {}
   explicit D8(__m512d x) : v(x) {}
+};
+struct F16 {
+  using Mask = M16;
+  using Int = I16;
+  using Uint = U16;
+  using Double = D8;  // the doubles of a half: two parts
+  static constexpr int kLanes = 16;
+  static constexpr int kParts = 2;
+  __m512 v;
+  F16() = default;
+  F16(float x) : v(_mm512_set1_ps(x)) {}
+  explicit F16(__m512 x) : v(x) {}
+  /// Lane k set where bit k is.
+  static M16 maskFromBits(unsigned bits) { return M16{static_cast<__mmask16>(bits)}; }
 };
 
 inline F16 operator+(F16 a, F16 b) {
@@ -160,6 +165,41 @@ inline void mulHiLo(U16 a, std::uint32_t m, U16& hi, U16& lo) {
   const __m512i odd = _mm512_mul_epu32(_mm512_srli_epi64(a.v, 32), factor);
   lo = U16{_mm512_mask_blend_epi32(0xAAAA, even, _mm512_slli_epi64(odd, 32))};
   hi = U16{_mm512_mask_blend_epi32(0xAAAA, _mm512_srli_epi64(even, 32), odd)};
+}
+
+inline __m256 half(__m512 v, int which) {
+  return which == 0 ? _mm512_castps512_ps256(v)
+                    : _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1));
+}
+inline __m256i half(__m512i v, int which) {
+  return which == 0 ? _mm512_castsi512_si256(v) : _mm512_extracti64x4_epi64(v, 1);
+}
+/// Lanes [8 * which, 8 * which + 8) as doubles.
+inline D8 toDouble(F16 v, int which) {
+  return D8{_mm512_cvtps_pd(half(v.v, which))};
+}
+
+// Aligned stores of every lane.
+inline void store(float* out, F16 v) {
+  _mm512_store_ps(out, v.v);
+}
+inline void store(double* out, D8 v) {
+  _mm512_store_pd(out, v.v);
+}
+/// out[k] = high[k] << 32 | low[k].
+inline void storeWide(std::uint64_t* out, U16 low, U16 high) {
+  for (int h = 0; h < 2; ++h)
+    _mm512_store_si512(
+        out + 8 * h, _mm512_or_si512(_mm512_slli_epi64(_mm512_cvtepu32_epi64(half(high.v, h)), 32),
+                                     _mm512_cvtepu32_epi64(half(low.v, h))));
+}
+/// out[k] = row[k] * width + column[k], rows and columns non-negative.
+inline void storeRowMajor(std::uint64_t* out, I16 row, int width, I16 column) {
+  const __m512i wide = _mm512_set1_epi64(width);
+  for (int h = 0; h < 2; ++h)
+    _mm512_store_si512(
+        out + 8 * h, _mm512_add_epi64(_mm512_mul_epu32(_mm512_cvtepu32_epi64(half(row.v, h)), wide),
+                                      _mm512_cvtepu32_epi64(half(column.v, h))));
 }
 
 inline F16 gatherLane(const float* table, I16 index, int stride) {

@@ -14,10 +14,11 @@
 // pixel-classification sample alike (the TF's opacity at the interpolated
 // scalar, whose bits are the payload); pre-classification interpolates the
 // corners' RGBA instead and packs the colour as packRgb8 does. Chosen at run
-// time: AVX-512 (simd_sampling.cpp) where the CPU has it, else AVX2 as two
-// halves of 8 lanes (simd_sampling_avx2.cpp: many AMD and older Intel CPUs
-// have no AVX-512), else the scalar code (simd_dispatch.cpp chooses). The
-// library still runs on any x86-64 CPU, and builds elsewhere.
+// time: AVX-512 (simd_sampling_avx512.cpp) where the CPU has it, else AVX2 as
+// two halves of 8 lanes (simd_sampling_avx2.cpp: many AMD and older Intel CPUs
+// have no AVX-512), else the scalar code (simd_dispatch.cpp chooses). What the
+// two ISAs do alike around the math is cpu/simd_batch.inl. The library still
+// runs on any x86-64 CPU, and builds elsewhere.
 #pragma once
 
 #include <cstdint>
@@ -61,6 +62,29 @@ struct alignas(64) CellSlots {
     bound[slot] = cell.bound;
     cellId[slot] = id;
     return slot;
+  }
+
+  /// The per-slot values of one corner value at corner k.
+  const float* corners(CornerValue value, int k) const {
+    switch (value) {
+      case kCornerX:
+        return x[k];
+      case kCornerY:
+        return y[k];
+      case kCornerZ:
+        return z[k];
+      case kCornerScalar:
+        return scalar[k];
+      case kCornerRed:
+        return color[0][k];
+      case kCornerGreen:
+        return color[1][k];
+      case kCornerBlue:
+        return color[2][k];
+      case kCornerAlpha:
+        break;
+    }
+    return color[3][k];
   }
 };
 
