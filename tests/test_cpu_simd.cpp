@@ -208,7 +208,7 @@ void compareBatch(const std::vector<Candidate>& batch, const ParticleFrame& fram
   }
 }
 
-void runModel(int density, int classification, SimdIsa isa) {
+void runModel(DensityMode density, ClassificationMode classification, SimdIsa isa) {
   const BatchSampler sampler = batchSamplerFor(isa, classification, density);
   ASSERT_NE(sampler, nullptr) << "the CPU runs it, but the build has no sampler for it";
   std::mt19937_64 rng(0x5eed + density * 7 + classification);
@@ -311,8 +311,8 @@ INSTANTIATE_TEST_SUITE_P(CpuSimd, CpuSimdSampler,
 
 TEST(CpuSimd, ScalarHasNoBatchedSampler) {
   EXPECT_TRUE(cpuRunsSimdIsa(SimdIsa::kScalar));
-  for (const int classification : {kPost, kPre, kPixel})
-    for (const int density : {kPaperDensity, kOpacityDensity})
+  for (const ClassificationMode classification : {kPost, kPre, kPixel})
+    for (const DensityMode density : {kPaperDensity, kOpacityDensity})
       EXPECT_EQ(batchSamplerFor(SimdIsa::kScalar, classification, density), nullptr);
 }
 

@@ -16,7 +16,7 @@ struct Buffer {
   std::vector<Rgba> table = {{0, 0, 0, 1}, {1, 1, 1, 1}};  // grey ramp over [0, 1]
   SuperimposeView view{};
 
-  Buffer(int classification) {
+  Buffer(ClassificationMode classification) {
     view.width = 2;
     view.height = 1;
     view.level = 2;
@@ -48,7 +48,7 @@ TEST(Superimpose, AveragesSubpixelsOverTheBackground) {
 TEST(Superimpose, AnEmptyPixelHasTheBitsOfOneWithoutParticles) {
   // The CUDA backend writes emptyPixel for screen tiles no particle reached,
   // without reading their keys: it must equal superimposing them exactly.
-  for (const int classification : {kPost, kPre, kPixel})
+  for (const ClassificationMode classification : {kPost, kPre, kPixel})
     for (const int level : {1, 2, 3, 7})
       for (const Rgba background : {Rgba{0.1f, 0.7f, 1.0f / 3.0f, 1.0f}, Rgba{1, 1, 1, 0}}) {
         Buffer b(classification);

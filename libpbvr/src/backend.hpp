@@ -22,13 +22,13 @@ namespace pbvr::detail {
 struct FramePlan {
   int width = 0, height = 0, level = 1;
   std::uint64_t seed = 0;
-  int density = kPaperDensity;  // DensityMode
+  DensityMode density = kPaperDensity;
   /// A cell's expected candidates are V * bound * this (core/budget.hpp):
   /// p_max / V_grid in paper mode, f^2 / d in opacity-correct mode (where the
   /// total is capped at particleBudget).
   double candidatesPerBoundVolume = 0.0;
   std::uint64_t particleBudget = 0;
-  int classification = kPost;
+  ClassificationMode classification = kPost;
   int threads = 0;
   bool gaussian = false;
   /// False when the image stays in the backend's (GPU) memory: Frame::devicePixels.

@@ -15,7 +15,7 @@ void store(float out[3], const Vec3& v) {
   for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(v[k]);
 }
 
-int classificationMode(Classification classification) {
+ClassificationMode classificationMode(Classification classification) {
   switch (classification) {
     case Classification::Pre:
       return kPre;

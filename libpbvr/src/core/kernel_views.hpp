@@ -10,10 +10,11 @@
 
 namespace pbvr::detail {
 
-/// Classification modes as plain integers for kernels (see pbvr::Classification).
+/// Classification modes for kernels (see pbvr::Classification): plain enums of
+/// int, so that they index the tables of per-mode kernels and samplers.
 enum ClassificationMode : int { kPost = 0, kPre = 1, kPixel = 2 };
 
-/// Density models as plain integers for kernels (see pbvr::DensityModel).
+/// Density models for kernels (see pbvr::DensityModel).
 enum DensityMode : int { kPaperDensity = 0, kOpacityDensity = 1 };
 
 /// A TF table in the memory space of the backend that reads it.
@@ -50,8 +51,8 @@ struct ParticleFrame {
   std::uint64_t seed;
   TfView tf;
   ProjectionView projection;
-  int classification;  // ClassificationMode
-  int density;         // DensityMode
+  ClassificationMode classification;
+  DensityMode density;
 };
 
 /// What a random number is drawn for: part of Philox's counter.

@@ -53,8 +53,8 @@ struct CellData {
   double bound;   // SceneView::cellBound (0 when `withBound` is false)
 };
 
-PBVR_HD inline CellData loadCell(const SceneView& scene, std::int64_t cell, int classification,
-                                 bool withBound = true) {
+PBVR_HD inline CellData loadCell(const SceneView& scene, std::int64_t cell,
+                                 ClassificationMode classification, bool withBound = true) {
   CellData data;
   data.bound = withBound ? scene.cellBound[cell] : 0.0;
   for (int corner = 0; corner < 4; ++corner) {
@@ -90,7 +90,8 @@ struct ParticleResult {
 
 /// The largest opacity a particle of the cell can have: the TF's maximum over
 /// the cell's scalar range, or (pre-classification) the largest corner opacity.
-PBVR_HD inline float cellMaxOpacity(const CellData& cell, const TfView& tf, int classification) {
+PBVR_HD inline float cellMaxOpacity(const CellData& cell, const TfView& tf,
+                                    ClassificationMode classification) {
   if (classification == kPre) {
     float best = cell.color[0].a;
     for (int k = 1; k < 4; ++k) best = cell.color[k].a > best ? cell.color[k].a : best;

@@ -21,7 +21,7 @@ namespace pbvr::detail {
 struct SuperimposeView {
   int width, height, level;  // image size in pixels, subpixel level l
   Rgba background;
-  int classification;  // ClassificationMode
+  ClassificationMode classification;
   TfView tf;
   int depthEnhancement;  // 0 or 1
   float depthStrength;

@@ -180,7 +180,7 @@ class CpuBackend final : public Backend {
 
   // One instance per mode: with the modes constant, the branches on them in
   // sampleParticle fold away (10% of paper mode's generate time).
-  template <int Classification, int Density>
+  template <ClassificationMode Classification, DensityMode Density>
   void generateFor(const SceneView& view, const ParticleFrame& anyMode, std::uint64_t begin,
                    std::uint64_t end, TileBins::Writer& writer, Counters& counters) const {
     ParticleFrame particleFrame = anyMode;

@@ -59,7 +59,7 @@ void storeKeys(const SampledLanes<F>& s, const ProjectionView& v, int first, Lan
 /// The modes constant, so that sampleLanes' branches on them fold away:
 /// samples with the ISA's sampleWithModes. Classification: kPost (also
 /// pixel-classification's sampler) or kPre.
-template <int Classification, int Density>
+template <ClassificationMode Classification, DensityMode Density>
 void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes, const ParticleFrame& anyMode,
                  LaneResults& out) {
   ParticleFrame frame = anyMode;
@@ -69,7 +69,7 @@ void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes, const Part
 }
 
 /// This ISA's sampler of a mode; pixel-classification samples as post does.
-inline BatchSampler batchSampler(int classification, int density) {
+inline BatchSampler batchSampler(ClassificationMode classification, DensityMode density) {
   // [pre-classification][opacity density]
   static constexpr BatchSampler kSamplers[2][2] = {
       {&sampleBatch<kPost, kPaperDensity>, &sampleBatch<kPost, kOpacityDensity>},

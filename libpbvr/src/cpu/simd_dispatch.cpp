@@ -29,7 +29,7 @@ bool cpuRunsSimdIsa(SimdIsa isa) {
   return isa == SimdIsa::kScalar;
 }
 
-BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density) {
+BatchSampler batchSamplerFor(SimdIsa isa, ClassificationMode classification, DensityMode density) {
   switch (isa) {
     case SimdIsa::kAvx512:
       return avx512BatchSampler(classification, density);

@@ -45,7 +45,7 @@ struct alignas(64) CellSlots {
   /// Stores `cell` in the next slot and returns that slot. Its colours only
   /// under pre-classification, the one mode that reads them: the others do
   /// not pay for copying them.
-  int add(const CellData& cell, std::uint64_t id, int classification) {
+  int add(const CellData& cell, std::uint64_t id, ClassificationMode classification) {
     const int slot = count++;
     for (int corner = 0; corner < 4; ++corner) {
       x[corner][slot] = cell.x[corner];
@@ -112,12 +112,12 @@ using BatchSampler = void (*)(const CellSlots& cells, const CandidateLanes& lane
 /// The batched sampler of `isa` for a mode, or null for kScalar and where the
 /// build has no code for `isa`. The caller checks cpuRunsSimdIsa(isa) first:
 /// the tests call each one explicitly.
-BatchSampler batchSamplerFor(SimdIsa isa, int classification, int density);
+BatchSampler batchSamplerFor(SimdIsa isa, ClassificationMode classification, DensityMode density);
 
 /// The AVX-512 (simd_sampling.cpp) and AVX2 (simd_sampling_avx2.cpp) samplers
 /// of a mode, for batchSamplerFor (simd_dispatch.cpp); null in a build not
 /// for x86-64.
-BatchSampler avx512BatchSampler(int classification, int density);
-BatchSampler avx2BatchSampler(int classification, int density);
+BatchSampler avx512BatchSampler(ClassificationMode classification, DensityMode density);
+BatchSampler avx2BatchSampler(ClassificationMode classification, DensityMode density);
 
 }  // namespace pbvr::detail

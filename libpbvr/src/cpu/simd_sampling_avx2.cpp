@@ -153,7 +153,7 @@ __attribute__((always_inline)) inline void sampleWithModes(const CellSlots& cell
 
 namespace pbvr::detail {
 
-BatchSampler avx2BatchSampler(int classification, int density) {
+BatchSampler avx2BatchSampler(ClassificationMode classification, DensityMode density) {
 #if defined(PBVR_SIMD_X86)
   return avx2::batchSampler(classification, density);
 #else

@@ -106,7 +106,7 @@ __attribute__((always_inline)) inline void sampleWithModes(const CellSlots& cell
 
 namespace pbvr::detail {
 
-BatchSampler avx512BatchSampler(int classification, int density) {
+BatchSampler avx512BatchSampler(ClassificationMode classification, DensityMode density) {
 #if defined(PBVR_SIMD_X86)
   return avx512::batchSampler(classification, density);
 #else

@@ -42,7 +42,7 @@ struct HasMean {
 
 /// The live cells' means (opacity-correct mode: scaled to the budget), with
 /// what their Poisson draws need that does not depend on the seed.
-__global__ void liveMeansKernel(int density, const std::int64_t* liveCells,
+__global__ void liveMeansKernel(DensityMode density, const std::int64_t* liveCells,
                                 const unsigned long long* liveCount, const double* volume,
                                 const double* bound, double candidatesPerBoundVolume,
                                 const unsigned long long* sum, std::uint64_t budget,

@@ -96,7 +96,7 @@ __device__ void addWarpSum(unsigned long long value, unsigned long long* target)
 
 /// Adds to totals[kEmitted], [kProjected] and [kCulled]; sets [kGenerated].
 /// One instance per mode, as on the CPU: the mode branches fold away.
-template <int Classification, int Density>
+template <ClassificationMode Classification, DensityMode Density>
 __global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
     generateKernel(SceneView scene, ParticleFrame frame, SlotCounter counter,
                    const std::int64_t* slotCells, const std::uint64_t* offsets, std::uint64_t* keys,
