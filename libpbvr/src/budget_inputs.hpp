@@ -5,7 +5,7 @@
 // their prefix sum also on the seed and the budget. A backend keeps both and
 // recomputes only what a change of these inputs invalidates: a camera move in
 // paper mode, or the frames of a progressive run (which differ in the seed),
-// reuse the bounds (ARCHITECTURE.md, decision 4); a camera move in paper mode
+// reuse the bounds (docs/architecture.md, decision 6); a camera move in paper mode
 // with the same seed also reuses the counts.
 #pragma once
 

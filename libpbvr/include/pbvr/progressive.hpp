@@ -1,7 +1,7 @@
 // pbvr: progressive frames.
 //
 // PBVR images are noisy; frames with fresh seeds average towards the expected
-// image (ARCHITECTURE.md, decision 6: the error falls as 1/sqrt(frames * l^2)).
+// image (docs/architecture.md, decision 9: the error falls as 1/sqrt(frames * l^2)).
 // ProgressiveRenderer renders one more frame per call and keeps the running
 // mean in double precision. Frame k of a run uses seed `settings.seed + k`
 // (the seed at the run's start). Any change of the scene (another Scene

@@ -19,8 +19,8 @@ enum class Classification {
   Pixel,
 };
 
-/// How many particles a cell gets and which of them are kept (ARCHITECTURE.md,
-/// decision 5).
+/// How many particles a cell gets and which of them are kept
+/// (docs/architecture.md, decision 7; docs/density-models.md).
 enum class DensityModel {
   /// The seed's model (default): p_cell = V_cell / V_grid * p_max particles,
   /// each kept with probability alpha(s). Drawn as a Poisson count at

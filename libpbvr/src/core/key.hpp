@@ -1,4 +1,4 @@
-// pbvr: 64-bit subpixel keys (ARCHITECTURE.md, decision 3).
+// pbvr: 64-bit subpixel keys (docs/architecture.md, decision 4).
 //
 // key = depth bits << 32 | payload. A non-negative float's bits order like
 // unsigned integers, so the minimum key is the nearest particle, and ties in

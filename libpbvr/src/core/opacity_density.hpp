@@ -1,4 +1,4 @@
-// pbvr: the opacity-correct particle density (ARCHITECTURE.md, decision 5).
+// pbvr: the opacity-correct particle density (docs/architecture.md, decision 7).
 //
 // A TF opacity alpha is that of a slab of thickness d, so the extinction is
 // sigma = -ln(1 - alpha) / d. For the first particle along a subpixel's
