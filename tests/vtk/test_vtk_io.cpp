@@ -271,7 +271,7 @@ TEST_F(VtkFiles, ParallelXmlWithAMissingPieceIsAFileError) {
 </VTKFile>
 )");
   testing::internal::CaptureStderr();
-  EXPECT_ANY_THROW(pbvr::vtk::readMesh(file));
+  EXPECT_THROW(pbvr::vtk::readMesh(file), pbvr::FileError);
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
 }
 
