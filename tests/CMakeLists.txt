@@ -18,6 +18,7 @@ add_executable(pbvr_tests
   test_mesh_generators.cpp
   test_mesh_validation.cpp
   test_opacity_mode.cpp
+  test_out_of_memory.cpp
   test_png.cpp
   test_poisson.cpp
   test_progressive.cpp
@@ -31,6 +32,7 @@ add_executable(pbvr_tests
   test_superimpose.cpp
   test_transfer_function.cpp
   test_work_skipping.cpp
+  support/allocation_limit.cpp
   support/test_data.cpp
 )
 target_include_directories(pbvr_tests PRIVATE

@@ -16,7 +16,10 @@ target_include_directories(pbvr_vtk
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE
-    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src
+    # For allocation_failure.hpp: the library's one rule for turning a failed
+    # host allocation into OutOfMemoryError (header-only, no VTK in it).
+    ${PROJECT_SOURCE_DIR}/libpbvr/src)
 target_compile_options(pbvr_vtk PRIVATE -Wall -Wextra -Wpedantic)
 # The public header holds a vtkSmartPointer and names vtkDataObject.
 target_link_libraries(pbvr_vtk

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation_failure.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/mesh_generators.hpp"
 
@@ -88,10 +89,7 @@ constexpr std::array<std::array<int, 3>, 8> kHexCorners{{
     {0, 1, 1},
 }};
 
-}  // namespace
-
-TetMesh makeGradedBoxMesh(const GradedBoxOptions& options) {
-  validateOptions(options);
+TetMesh gradedBoxMesh(const GradedBoxOptions& options) {
   const int n = options.cubesPerAxis;
   const std::int64_t side = n + 1;
   const std::vector<double> lines = gridLines(n, options.volumeDecades, options.size);
@@ -138,6 +136,17 @@ TetMesh makeGradedBoxMesh(const GradedBoxOptions& options) {
   mesh.fields.push_back(std::move(radial));
   mesh.fields.push_back(std::move(wave));
   return mesh;
+}
+
+}  // namespace
+
+TetMesh makeGradedBoxMesh(const GradedBoxOptions& options) {
+  validateOptions(options);
+  const std::int64_t cubes =
+      static_cast<std::int64_t>(options.cubesPerAxis) * options.cubesPerAxis * options.cubesPerAxis;
+  return detail::convertAllocationFailure(
+      "the graded box mesh of " + std::to_string(6 * cubes) + " tetrahedra",
+      [&] { return gradedBoxMesh(options); });
 }
 
 }  // namespace pbvr

@@ -1,5 +1,9 @@
 #include "pbvr/progressive.hpp"
 
+#include <string>
+#include <vector>
+
+#include "allocation_failure.hpp"
 #include "huge_pages.hpp"
 
 namespace pbvr {
@@ -32,8 +36,23 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
 
   const std::size_t pixels = frame_.image.pixels.size();
   if (restart) {
+    // Room for the new run first: when it cannot be had, the run so far stays
+    // as it was. No zero fill: the first frame's loop writes every sum.
+    if (4 * pixels > sum_.capacity() || pixels > average_.pixels.capacity()) {
+      detail::convertAllocationFailure(
+          "the running mean of the " + std::to_string(frame_.image.width) + "x" +
+              std::to_string(frame_.image.height) + " image (" +
+              std::to_string((pixels * (4 * sizeof(double) + sizeof(Rgba))) >> 20) + " MiB)",
+          [&] {
+            std::vector<double> sum;
+            std::vector<Rgba> average;
+            detail::resizeRewritten(sum, 4 * pixels);
+            detail::resizeRewritten(average, pixels);
+            sum_.swap(sum);
+            average_.pixels.swap(average);
+          });
+    }
     frames_ = 0;
-    // No zero fill: the first frame's loop writes every sum.
     detail::resizeRewritten(sum_, 4 * pixels);
     average_.width = frame_.image.width;
     average_.height = frame_.image.height;

@@ -2,9 +2,9 @@
 
 #include <chrono>
 #include <cstdint>
-#include <new>
 #include <string>
 
+#include "allocation_failure.hpp"
 #include "backend.hpp"
 #include "frame_plan.hpp"
 #include "huge_pages.hpp"
@@ -101,17 +101,15 @@ void Renderer::render(const Scene& scene, const TransferFunction& tf, const Came
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return;
   }
-  try {
+  const std::size_t pixels = static_cast<std::size_t>(settings.width) * settings.height;
+  const auto image = [&] {
+    return "the " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+           " image (" + std::to_string((pixels * sizeof(Rgba)) >> 20) + " MiB)";
+  };
+  detail::convertAllocationFailure(image, [&] {
     // Every backend writes every pixel.
-    detail::resizeRewritten(frame.image.pixels,
-                            static_cast<std::size_t>(settings.width) * settings.height);
-  } catch (const std::bad_alloc&) {
-    const std::uint64_t bytes =
-        static_cast<std::uint64_t>(settings.width) * settings.height * sizeof(Rgba);
-    throw OutOfMemoryError("the " + std::to_string(settings.width) + "x" +
-                           std::to_string(settings.height) + " image (" +
-                           std::to_string(bytes >> 20) + " MiB) could not be allocated");
-  }
+    detail::resizeRewritten(frame.image.pixels, pixels);
+  });
   backend_->render(scene, plan, frame);
   frame.stats.totalMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -13,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "allocation_failure.hpp"
 #include "core/tf_lookup.hpp"
 #include "pbvr/error.hpp"
 
@@ -332,9 +333,11 @@ TransferFunction TransferFunction::load(const std::string& path) {
                                                        &std::fclose);
   if (!file) throw FileError("cannot open '" + path + "': " + std::strerror(errno));
   std::string text;
-  char buffer[1 << 14];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) text.append(buffer, n);
+  detail::convertAllocationFailure("the text of '" + path + "'", [&] {
+    char buffer[1 << 14];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) text.append(buffer, n);
+  });
   if (std::ferror(file.get())) {
     throw FileError("cannot read '" + path + "': " + std::strerror(errno));
   }
@@ -342,12 +345,15 @@ TransferFunction TransferFunction::load(const std::string& path) {
 }
 
 TransferFunction TransferFunction::parse(std::string_view text, std::string_view sourceName) {
-  ParsedTf parsed = TfTextParser(text, sourceName).parse();
-  const auto [rangeMin, rangeMax] = parsed.range.value_or(std::pair{0.0f, 1.0f});
-  TransferFunction tf = fromControlPoints(std::move(parsed.points), rangeMin, rangeMax,
-                                          parsed.size.value_or(kDefaultTableSize));
-  tf.explicitRange_ = parsed.range.has_value();
-  return tf;
+  const std::string what = "the transfer function read from " + std::string(sourceName);
+  return detail::convertAllocationFailure(what, [&] {
+    ParsedTf parsed = TfTextParser(text, sourceName).parse();
+    const auto [rangeMin, rangeMax] = parsed.range.value_or(std::pair{0.0f, 1.0f});
+    TransferFunction tf = fromControlPoints(std::move(parsed.points), rangeMin, rangeMax,
+                                            parsed.size.value_or(kDefaultTableSize));
+    tf.explicitRange_ = parsed.range.has_value();
+    return tf;
+  });
 }
 
 void TransferFunction::setRange(float rangeMin, float rangeMax) {

@@ -7,6 +7,7 @@ add_executable(pbvr_vtk_tests
   test_vtk_io.cpp
   support/grids.cpp
   support/source_cells.cpp
+  ../support/allocation_limit.cpp
   ../support/test_data.cpp
 )
 target_include_directories(pbvr_vtk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)

@@ -4,12 +4,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "pbvr/error.hpp"
 #include "pbvr/io.hpp"
+#include "pbvr/mesh_generators.hpp"
 #include "pbvr/vtk/vtk_adapter.hpp"
+#include "support/allocation_limit.hpp"
 #include "support/test_data.hpp"
 
 namespace {
@@ -273,6 +276,39 @@ TEST_F(VtkFiles, ParallelXmlWithAMissingPieceIsAFileError) {
   testing::internal::CaptureStderr();
   EXPECT_THROW(pbvr::vtk::readMesh(file), pbvr::FileError);
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
+// Host allocations that fail (forced by AllocationLimit, below the 20 to
+// 96 KiB arrays of a 6000-tet box) leave the adapter as OutOfMemoryError.
+template <typename Work>
+std::string outOfMemoryMessage(Work&& work) {
+  try {
+    const pbvr::test::AllocationLimit limit(16 << 10);
+    work();
+  } catch (const pbvr::OutOfMemoryError& error) {
+    return error.what();
+  } catch (const std::exception& error) {
+    ADD_FAILURE() << "not an OutOfMemoryError: " << error.what();
+    return "";
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
+TEST_F(VtkFiles, AFailedHostAllocationIsAnOutOfMemoryError) {
+  const pbvr::TetMesh box = pbvr::makeGradedBoxMesh({.cubesPerAxis = 10});
+  const std::string file = path("box.vtu");
+  const std::string outOfMemory = " could not be allocated (out of host memory)";
+  // (writeVtu is not forced here: its arrays are VTK's, from malloc.)
+  pbvr::vtk::writeVtu(file, box);
+  const vtkSmartPointer<vtkDataObject> data = pbvr::vtk::readDataObject(file);
+  EXPECT_EQ(outOfMemoryMessage([&] { pbvr::vtk::fromVtk(data); }),
+            "the tet mesh converted from VTK data" + outOfMemory);
+  const pbvr::vtk::VtkTetMesh converted = pbvr::vtk::fromVtk(data);
+  EXPECT_EQ(outOfMemoryMessage([&] { converted.toTetMesh(); }),
+            "the double-precision copy of the mesh (1331 points, 6000 tets)" + outOfMemory);
+  const std::string message = outOfMemoryMessage([&] { pbvr::vtk::readMesh(file); });
+  EXPECT_NE(message.find(file), std::string::npos) << message;
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 
+#include "allocation_failure.hpp"
 #include "blocks.hpp"
 #include "cell_split.hpp"
 #include "field_selector.hpp"
@@ -318,25 +319,30 @@ VtkTetMesh::VtkTetMesh(VtkTetMesh&&) noexcept = default;
 VtkTetMesh& VtkTetMesh::operator=(VtkTetMesh&&) noexcept = default;
 
 TetMesh VtkTetMesh::toTetMesh() const {
-  TetMesh mesh;
   const std::int64_t points = view_.points.count();
-  mesh.xyz.resize(3 * static_cast<std::size_t>(points));
-  for (std::int64_t p = 0; p < points; ++p) {
-    mesh.xyz[3 * p] = view_.points.x.at(p);
-    mesh.xyz[3 * p + 1] = view_.points.y.at(p);
-    mesh.xyz[3 * p + 2] = view_.points.z.at(p);
-  }
-  mesh.tets = tets_;
-  for (const FieldView& field : view_.fields) {
-    TetMesh::Field copy{field.name, std::vector<double>(static_cast<std::size_t>(points))};
-    for (std::int64_t p = 0; p < points; ++p) copy.values[p] = field.values.at(p);
-    mesh.fields.push_back(std::move(copy));
-  }
-  return mesh;
+  const std::string what = "the double-precision copy of the mesh (" + std::to_string(points) +
+                           " points, " + std::to_string(view_.tets.cellCount) + " tets)";
+  return pbvr::detail::convertAllocationFailure(what, [&] {
+    TetMesh mesh;
+    mesh.xyz.resize(3 * static_cast<std::size_t>(points));
+    for (std::int64_t p = 0; p < points; ++p) {
+      mesh.xyz[3 * p] = view_.points.x.at(p);
+      mesh.xyz[3 * p + 1] = view_.points.y.at(p);
+      mesh.xyz[3 * p + 2] = view_.points.z.at(p);
+    }
+    mesh.tets = tets_;
+    for (const FieldView& field : view_.fields) {
+      TetMesh::Field copy{field.name, std::vector<double>(static_cast<std::size_t>(points))};
+      for (std::int64_t p = 0; p < points; ++p) copy.values[p] = field.values.at(p);
+      mesh.fields.push_back(std::move(copy));
+    }
+    return mesh;
+  });
 }
 
 VtkTetMesh fromVtk(vtkDataObject* data, const ConvertOptions& options) {
-  return MeshBuilder(data, options).build();
+  return pbvr::detail::convertAllocationFailure("the tet mesh converted from VTK data",
+                                                [&] { return MeshBuilder(data, options).build(); });
 }
 
 std::string cellTypeName(int vtkCellType) {

@@ -17,6 +17,7 @@
 #include <vtkXMLPUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include "allocation_failure.hpp"
 #include "netcdf_extent.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/vtk/io.hpp"
@@ -161,13 +162,7 @@ vtkSmartPointer<vtkDataObject> readExodus(const std::string& path, const Failure
   return reader->GetOutputDataObject(0);
 }
 
-}  // namespace
-
-bool isVtkFile(std::string_view path) {
-  return formatOf(path) != Format::None;
-}
-
-vtkSmartPointer<vtkDataObject> readDataObject(const std::string& path) {
+vtkSmartPointer<vtkDataObject> readFile(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::exists(path, error))
     throw FileError("cannot read '" + path + "': no such file");
@@ -202,6 +197,17 @@ vtkSmartPointer<vtkDataObject> readDataObject(const std::string& path) {
   return data;
 }
 
+}  // namespace
+
+bool isVtkFile(std::string_view path) {
+  return formatOf(path) != Format::None;
+}
+
+vtkSmartPointer<vtkDataObject> readDataObject(const std::string& path) {
+  return pbvr::detail::convertAllocationFailure("the data read from '" + path + "'",
+                                                [&] { return readFile(path); });
+}
+
 VtkTetMesh readVtkTetMesh(const std::string& path, const ConvertOptions& options) {
   const vtkSmartPointer<vtkDataObject> data = readDataObject(path);
   // The conversion's messages do not know the file: put its name in front.
@@ -211,6 +217,8 @@ VtkTetMesh readVtkTetMesh(const std::string& path, const ConvertOptions& options
     throw UnknownFieldError(path + ": " + error.what());
   } catch (const InvalidMeshError& error) {
     throw InvalidMeshError(path + ": " + error.what());
+  } catch (const OutOfMemoryError& error) {
+    throw OutOfMemoryError(path + ": " + error.what());
   }
 }
 

@@ -12,6 +12,7 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include "allocation_failure.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/vtk/io.hpp"
 #include "vtk_messages.hpp"
@@ -90,16 +91,18 @@ vtkSmartPointer<vtkUnstructuredGrid> toGrid(const TetMeshView& mesh) {
 
 void writeVtu(const std::string& path, const TetMeshView& mesh) {
   checkWritable(mesh);
-  const vtkSmartPointer<vtkUnstructuredGrid> grid = toGrid(mesh);
-  const detail::MessageCapture capture;
-  auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
-  writer->SetFileName(path.c_str());
-  writer->SetInputData(grid);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();  // raw bytes: smaller and faster than base64
-  const int written = writer->Write();
-  if (written != 1 || writer->GetErrorCode() != 0 || !capture.errors().empty())
-    throw FileError("cannot write '" + path + "': " + capture.firstMessage("the writer failed"));
+  pbvr::detail::convertAllocationFailure("the VTK grid written to '" + path + "'", [&] {
+    const vtkSmartPointer<vtkUnstructuredGrid> grid = toGrid(mesh);
+    const detail::MessageCapture capture;
+    auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
+    writer->SetFileName(path.c_str());
+    writer->SetInputData(grid);
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();  // raw bytes: smaller and faster than base64
+    const int written = writer->Write();
+    if (written != 1 || writer->GetErrorCode() != 0 || !capture.errors().empty())
+      throw FileError("cannot write '" + path + "': " + capture.firstMessage("the writer failed"));
+  });
 }
 
 void writeVtu(const std::string& path, const TetMesh& mesh) {

@@ -42,7 +42,10 @@ class BackendUnavailableError : public Error {
   using Error::Error;
 };
 
-/// An allocation would not fit (the message gives the estimate and what is free).
+/// An allocation would not fit (the message gives the estimate and what is free),
+/// or a host allocation failed: the API's entry points turn std::bad_alloc (and
+/// the std::length_error of an impossible container size) into this error,
+/// whose message names what was being allocated.
 class OutOfMemoryError : public Error {
  public:
   using Error::Error;

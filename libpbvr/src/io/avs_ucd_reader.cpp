@@ -9,6 +9,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "allocation_failure.hpp"
 #include "io/text_scanner.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/io.hpp"
@@ -237,9 +238,7 @@ void skipCellData(LineScanner& scanner, std::int64_t cellCount, std::int64_t cel
   }
 }
 
-}  // namespace
-
-TetMesh readAvsUcd(const std::string& path) {
+TetMesh readAvsUcdFile(const std::string& path) {
   const std::string text = readWholeFile(path);
   // Some writers emit a leading '+' on numbers.
   LineScanner scanner(text, path, LeadingPlus::Accept);
@@ -274,6 +273,13 @@ TetMesh readAvsUcd(const std::string& path) {
   if (nodeValues > 0) readNodeData(scanner, nodeCount, nodeValues, ids, mesh);
   if (cellValues > 0) skipCellData(scanner, cellCount, cellValues);
   return mesh;
+}
+
+}  // namespace
+
+TetMesh readAvsUcd(const std::string& path) {
+  return detail::convertAllocationFailure("the mesh read from '" + path + "'",
+                                          [&] { return readAvsUcdFile(path); });
 }
 
 }  // namespace pbvr

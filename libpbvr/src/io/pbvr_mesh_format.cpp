@@ -11,6 +11,7 @@
 #include <string_view>
 #include <unordered_set>
 
+#include "allocation_failure.hpp"
 #include "io/text_scanner.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/io.hpp"
@@ -80,9 +81,7 @@ void checkWritable(const TetMesh& mesh) {
   }
 }
 
-}  // namespace
-
-TetMesh readPbvrMesh(const std::string& path) {
+TetMesh readPbvrMeshFile(const std::string& path) {
   const std::string text = readWholeFile(path);
   const auto limit = static_cast<std::int64_t>(text.size());
   LineScanner scanner(text, path);
@@ -152,8 +151,7 @@ TetMesh readPbvrMesh(const std::string& path) {
   return mesh;
 }
 
-void writePbvrMesh(const std::string& path, const TetMesh& mesh) {
-  checkWritable(mesh);
+void writePbvrMeshFile(const std::string& path, const TetMesh& mesh) {
   std::string out;
   // About 20 bytes per number is what to_chars writes for full-precision doubles.
   out.reserve(64 + 20 * (mesh.xyz.size() + mesh.tets.size() +
@@ -194,6 +192,19 @@ void writePbvrMesh(const std::string& path, const TetMesh& mesh) {
   // fclose flushes: its failure (a full disk) is a failed write too.
   const bool closed = std::fclose(file.release()) == 0;
   if (!written || !closed) throw FileError("cannot write '" + path + "': " + std::strerror(errno));
+}
+
+}  // namespace
+
+TetMesh readPbvrMesh(const std::string& path) {
+  return detail::convertAllocationFailure("the mesh read from '" + path + "'",
+                                          [&] { return readPbvrMeshFile(path); });
+}
+
+void writePbvrMesh(const std::string& path, const TetMesh& mesh) {
+  checkWritable(mesh);
+  detail::convertAllocationFailure("the text written to '" + path + "'",
+                                   [&] { writePbvrMeshFile(path, mesh); });
 }
 
 }  // namespace pbvr

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation_failure.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/image.hpp"
 
@@ -56,7 +57,9 @@ Image readPfm(const std::string& path) {
   if (!(scale < 0.0))
     throw FileError(path + ": big-endian PFM files (positive scale) are not supported");
   file.get();  // the single whitespace character after the scale
-  Image image(static_cast<int>(width), static_cast<int>(height));
+  Image image = detail::convertAllocationFailure(
+      "the " + std::to_string(width) + "x" + std::to_string(height) + " image of " + path,
+      [&] { return Image(static_cast<int>(width), static_cast<int>(height)); });
   std::vector<float> row(3 * static_cast<std::size_t>(width));
   for (long long y = height - 1; y >= 0; --y) {
     file.read(reinterpret_cast<char*>(row.data()),
