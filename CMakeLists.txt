@@ -43,6 +43,10 @@ if(PBVR_WITH_VTK AND NOT VTK_FOUND)
   message(FATAL_ERROR "PBVR_WITH_VTK is ON but VTK 9 with IOXML, IOLegacy, IOParallelXML, "
                       "IOExodus and FiltersVerdict was not found (Debian: libvtk9-dev)")
 endif()
+# The programs' command lines and stats JSON (tools/common), never the library
+# (Debian: libcli11-dev, nlohmann-json3-dev).
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
 find_package(MPI QUIET COMPONENTS CXX)
 option(PBVR_WITH_MPI "Build distributed compositing (libpbvr/src/mpi)" ${MPI_CXX_FOUND})
 find_package(glfw3 QUIET)

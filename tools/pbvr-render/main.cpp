@@ -9,11 +9,12 @@
 #include <string>
 #include <system_error>
 
-#include "cli_text.hpp"
+#include "command_line.hpp"
 #include "mesh_input.hpp"
 #include "options.hpp"
 #include "pbvr/config.hpp"
 #include "pbvr/pbvr.hpp"
+#include "stats_json.hpp"
 
 namespace {
 
@@ -110,11 +111,11 @@ pbvr::Camera makeCamera(const Options& options, const pbvr::Scene& scene) {
 
 void writeStats(const std::string& path, const pbvr::FrameStats& stats) {
   if (path == "-") {
-    std::cout << stats.toJson() << '\n';
+    std::cout << pbvr::tools::statsJson(stats) << '\n';
     return;
   }
   std::ofstream file(path);
-  file << stats.toJson() << '\n';
+  file << pbvr::tools::statsJson(stats) << '\n';
   if (!file) throw pbvr::FileError("cannot write the stats file " + path);
 }
 
@@ -205,7 +206,7 @@ int run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return pbvr::tools::runTool("pbvr-render", [&] {
     const Options options = pbvr::cli::parseOptions(argc, argv);
     if (options.help) {
       std::cout << pbvr::cli::helpText();
@@ -217,14 +218,5 @@ int main(int argc, char** argv) {
       return 0;
     }
     return run(options);
-  } catch (const UsageError& error) {
-    pbvr::tools::reportError("pbvr-render", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    pbvr::tools::reportError("pbvr-render", error.what());
-    return 1;
-  } catch (...) {
-    pbvr::tools::reportError("pbvr-render", "unknown exception");
-    return 1;
-  }
+  });
 }

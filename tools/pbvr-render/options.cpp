@@ -11,7 +11,9 @@
 #include <system_error>
 #include <vector>
 
+#include "cli_numbers.hpp"
 #include "cli_text.hpp"
+#include "command_line.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/transfer_function.hpp"
 
@@ -20,103 +22,24 @@ namespace pbvr::cli {
 namespace {
 
 using namespace std::string_literals;
+using tools::parseCount;
+using tools::parseDouble;
+using tools::parseFloat;
+using tools::parseInteger;
+using tools::parseIntegerInRange;
+using tools::parseNumberList;
 using tools::parseWhole;
 using tools::split;
+using tools::throwBadValue;
 
 // In opacity-correct mode the TF and the view set the particle count and the
 // budget only caps it: a cap that binds biases the image, so the default is
 // one that only a runaway setting (a tiny unit distance) reaches.
 constexpr std::uint64_t kDefaultOpacityCap = 1'000'000'000;
 
-// --- strict number parsing: the whole token must parse, and be finite ---
-
-[[noreturn]] void throwBadValue(std::string_view option, std::string_view value,
-                                std::string_view expected) {
-  throw UsageError("bad value '"s.append(value) + "' for " + std::string(option) + ": expected " +
-                   std::string(expected));
-}
-
-double parseDouble(std::string_view option, std::string_view text,
-                   std::string_view expected = "a number") {
-  double value = 0.0;
-  if (!parseWhole(text, value) || !std::isfinite(value)) throwBadValue(option, text, expected);
-  return value;
-}
-
-float parseFloat(std::string_view option, std::string_view text,
-                 std::string_view expected = "a number") {
-  const double value = parseDouble(option, text, expected);
-  if (std::abs(value) > std::numeric_limits<float>::max()) throwBadValue(option, text, expected);
-  return static_cast<float>(value);
-}
-
-template <typename Integer>
-Integer parseInteger(std::string_view option, std::string_view text, std::string_view expected) {
-  Integer value = 0;
-  if (!parseWhole(text, value)) throwBadValue(option, text, expected);
-  return value;
-}
-
-/// `count` numbers separated by `separator`; a bad part is reported with the whole value.
-std::vector<double> parseNumberList(std::string_view option, std::string_view text,
-                                    std::size_t count, std::string_view expected,
-                                    char separator = ',') {
-  const std::vector<std::string_view> parts = split(text, separator);
-  if (parts.size() != count) throwBadValue(option, text, expected);
-  std::vector<double> values;
-  for (const std::string_view part : parts) {
-    double value = 0.0;
-    if (!parseWhole(part, value) || !std::isfinite(value)) throwBadValue(option, text, expected);
-    values.push_back(value);
-  }
-  return values;
-}
-
 Vec3 parseVec3(std::string_view option, std::string_view text) {
   const std::vector<double> v = parseNumberList(option, text, 3, "X,Y,Z");
   return {v[0], v[1], v[2]};
-}
-
-/// A particle count: "6000000", "6e6", "6M", "1.5G" (k, M, G are powers of 1000).
-std::uint64_t parseCount(std::string_view option, std::string_view text) {
-  constexpr std::string_view kExpected = "a positive whole number such as 6000000, 6e6 or 6M";
-  std::uint64_t count = 0;
-  if (parseWhole(text, count)) {
-    if (count == 0) throwBadValue(option, text, kExpected);
-    return count;
-  }
-  // The suffix becomes a decimal exponent before parsing, so "1.1k" is exactly
-  // 1100 rather than 1.1 * 1000 rounded in binary.
-  std::string number(text);
-  if (!number.empty()) {
-    const char suffix = number.back();
-    const std::string_view exponent = suffix == 'k' || suffix == 'K' ? "e3"
-                                      : suffix == 'M'                ? "e6"
-                                      : suffix == 'G'                ? "e9"
-                                                                     : "";
-    if (!exponent.empty()) {
-      number.pop_back();
-      // "1e3k" would otherwise read as "1e3e3", which from_chars stops inside.
-      if (number.find_first_of("eE") != std::string::npos) throwBadValue(option, text, kExpected);
-      number += exponent;
-    }
-  }
-  double value = 0.0;
-  // 2^64 is exact in double; anything at or above it does not fit.
-  constexpr double kLimit = 18446744073709551616.0;
-  if (!parseWhole(std::string_view(number), value) || !std::isfinite(value) || value < 1.0 ||
-      value >= kLimit || std::floor(value) != value) {
-    throwBadValue(option, text, kExpected);
-  }
-  return static_cast<std::uint64_t>(value);
-}
-
-/// An integer in [low, high]; the message names the range.
-int parseIntegerInRange(std::string_view option, std::string_view text, int low, int high) {
-  const std::string expected = "an integer in " + std::to_string(low) + ".." + std::to_string(high);
-  const int value = parseInteger<int>(option, text, expected);
-  if (value < low || value > high) throwBadValue(option, text, expected);
-  return value;
 }
 
 // --- the option table: parsing and --help come from the same rows ---
@@ -420,19 +343,12 @@ const std::vector<OptionSpec>& optionTable() {
   return table;
 }
 
-const OptionSpec* findOption(std::string_view name) {
-  for (const OptionSpec& spec : optionTable()) {
-    if (name == spec.name || (!spec.shortName.empty() && name == spec.shortName)) return &spec;
-  }
-  return nullptr;
-}
-
 bool contains(const std::vector<std::string_view>& names, std::string_view name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 void checkCombinations(const Options& options, const std::vector<std::string_view>& seen,
-                       const std::vector<std::string_view>& positional) {
+                       const std::vector<std::string>& positional) {
   if (positional.empty()) throw UsageError("missing the MESH argument (see --help)");
   if (positional.size() > 1) {
     throw UsageError("unexpected argument '"s.append(positional[1]) + "': give one MESH only");
@@ -497,56 +413,34 @@ void appendWrapped(std::string& text, std::string_view words, std::size_t indent
 
 }  // namespace
 
-Options parseOptions(const std::vector<std::string_view>& args) {
+Options parseOptions(int argc, const char* const* argv) {
   Options options;
-  std::vector<std::string_view> positional;
   std::vector<std::string_view> seen;
-  bool optionsEnded = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string_view arg = args[i];
-    // A lone "-" is a positional argument, as is everything after "--".
-    if (optionsEnded || arg.size() < 2 || arg[0] != '-') {
-      positional.push_back(arg);
-      continue;
-    }
-    if (arg == "--") {
-      optionsEnded = true;
-      continue;
-    }
-    std::string_view name = arg;
-    std::optional<std::string_view> attachedValue;
-    if (const std::size_t equals = arg.find('=');
-        arg.starts_with("--") && equals != std::string_view::npos) {
-      name = arg.substr(0, equals);
-      attachedValue = arg.substr(equals + 1);
-    }
-    const OptionSpec* spec = findOption(name);
-    if (spec == nullptr) throw UsageError("unknown option '"s.append(name) + "' (see --help)");
-    std::string_view value;
-    if (spec->metavar.empty()) {
-      if (attachedValue) throw UsageError(spec->name + " takes no value");
-    } else if (attachedValue) {
-      value = *attachedValue;
-    } else if (i + 1 < args.size()) {
-      value = args[++i];
+  tools::CommandLine commandLine(/*positionals=*/true);
+  for (const OptionSpec& spec : optionTable()) {
+    const std::string names = spec.shortName.empty() ? spec.name : spec.shortName + "," + spec.name;
+    if (spec.name == "--help" || spec.name == "--version") {
+      commandLine.stopFlag(names, spec.name == "--help" ? options.help : options.version);
+    } else if (spec.metavar.empty()) {
+      commandLine.flag(names, [&options, &seen, &spec] {
+        spec.apply(options, spec.name, {});
+        seen.push_back(spec.name);
+      });
     } else {
-      throw UsageError(spec->name + " needs a value: " + spec->metavar);
+      commandLine.option(names, spec.metavar,
+                         [&options, &seen, &spec](std::string_view option, std::string_view value) {
+                           spec.apply(options, option, value);
+                           seen.push_back(spec.name);
+                         });
     }
-    spec->apply(options, spec->name, value);
-    seen.push_back(spec->name);
-    if (options.help || options.version) return options;
   }
+  commandLine.parse(argc, argv);
+  if (options.help || options.version) return options;
   if (options.settings.density == DensityModel::OpacityCorrect && !contains(seen, "--particles"))
     options.settings.particleBudget = kDefaultOpacityCap;
-  checkCombinations(options, seen, positional);
-  options.meshPath = positional.front();
+  checkCombinations(options, seen, commandLine.positionals());
+  options.meshPath = commandLine.positionals().front();
   return options;
-}
-
-Options parseOptions(int argc, const char* const* argv) {
-  std::vector<std::string_view> args;
-  for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
-  return parseOptions(args);
 }
 
 std::string helpText() {

@@ -6,12 +6,12 @@
 #pragma once
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "command_line.hpp"
 #include "pbvr/camera.hpp"
 #include "pbvr/render_settings.hpp"
 #include "pbvr/renderer.hpp"
@@ -20,10 +20,7 @@ namespace pbvr::cli {
 
 /// A command line that cannot run: an unknown option, a missing or bad value.
 /// pbvr-render exits with status 2 for these and 1 for failures at run time.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using UsageError = tools::UsageError;
 
 /// How a cell array of a VTK file becomes the rendered field (--cell-data).
 enum class CellData { Average, Constant };
@@ -70,7 +67,7 @@ struct Options {
   int referenceRays = 4;
   bool unitDistanceSet = false;  // --unit-distance was given (needs --density opacity)
 
-  /// Where FrameStats::toJson goes: empty = nowhere, "-" = stdout.
+  /// Where the stats JSON (tools::statsJson) goes: empty = nowhere, "-" = stdout.
   std::string statsPath;
   bool quiet = false;
   bool help = false;
@@ -81,7 +78,6 @@ struct Options {
 /// `--name=value`; an option's value may start with '-' (`--azimuth -30`).
 /// --help and --version end parsing where they stand, so the rest of the line
 /// is not checked. Throws UsageError with a one-line message.
-Options parseOptions(const std::vector<std::string_view>& args);
 Options parseOptions(int argc, const char* const* argv);
 
 /// The --help text: every option with its default.

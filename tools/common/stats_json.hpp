@@ -1,0 +1,20 @@
+// FrameStats as JSON, for the tools' --stats (the library itself writes no JSON).
+//
+// One object, keys in this order and with these names (scripts read them):
+// backend, device, cells, cells_skipped, density, expected_candidates,
+// density_scale, budget_capped, budget_reused, particles_generated,
+// particles_culled, particles_emitted, particles_projected, ms (stage name ->
+// milliseconds, in pipeline order) and total_ms. JSON has no NaN or infinity:
+// those become null.
+#pragma once
+
+#include <string>
+
+#include "pbvr/stats.hpp"
+
+namespace pbvr::tools {
+
+/// The object on one line, without a trailing newline.
+std::string statsJson(const FrameStats& stats);
+
+}  // namespace pbvr::tools
