@@ -4,14 +4,12 @@
 // the core library alone.
 #include <algorithm>
 #include <cctype>
-#include <exception>
 #include <iostream>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "cli_text.hpp"
+#include "command_line.hpp"
 #include "pbvr/config.hpp"
 #include "pbvr/io.hpp"
 #include "pbvr/vtk/vtk_adapter.hpp"
@@ -35,10 +33,7 @@ constexpr std::string_view kHelp =
     "  -h, --help                print this help and exit\n"
     "      --version             print the version and exit\n";
 
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using pbvr::tools::UsageError;
 
 struct Options {
   std::string input, output;
@@ -55,45 +50,27 @@ bool endsWith(std::string_view path, std::string_view suffix) {
 
 Options parse(int argc, char** argv) {
   Options options;
-  std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    std::optional<std::string> value;
-    if (const std::size_t equals = arg.find('='); arg.starts_with("--") && equals != arg.npos) {
-      value = arg.substr(equals + 1);
-      arg.erase(equals);
-    }
-    const auto takeValue = [&]() {
-      if (value) return *value;
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-      return std::string(argv[++i]);
-    };
-    if (arg == "-h" || arg == "--help") {
-      options.help = true;
-      return options;
-    } else if (arg == "--version") {
-      options.version = true;
-      return options;
-    } else if (arg == "--field") {
-      const std::string selector = takeValue();
-      if (selector.empty()) throw UsageError("--field needs a non-empty selector");
-      if (!options.convert.fields) options.convert.fields.emplace();
-      options.convert.fields->push_back(selector);
-    } else if (arg == "--cell-data") {
-      const std::string mode = takeValue();
-      if (mode == "average") {
-        options.convert.cellData = pbvr::vtk::CellDataMode::AverageToPoints;
-      } else if (mode == "constant") {
-        options.convert.cellData = pbvr::vtk::CellDataMode::PerCellConstant;
-      } else {
-        throw UsageError("bad value '" + mode + "' for --cell-data: expected average or constant");
-      }
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw UsageError("unknown option '" + arg + "' (see --help)");
+  pbvr::tools::CommandLine commandLine(/*positionals=*/true);
+  commandLine.stopFlag("-h,--help", options.help);
+  commandLine.stopFlag("--version", options.version);
+  commandLine.option("--field", "", [&options](std::string_view, std::string_view selector) {
+    if (selector.empty()) throw UsageError("--field needs a non-empty selector");
+    if (!options.convert.fields) options.convert.fields.emplace();
+    options.convert.fields->emplace_back(selector);
+  });
+  commandLine.option("--cell-data", "", [&options](std::string_view, std::string_view mode) {
+    if (mode == "average") {
+      options.convert.cellData = pbvr::vtk::CellDataMode::AverageToPoints;
+    } else if (mode == "constant") {
+      options.convert.cellData = pbvr::vtk::CellDataMode::PerCellConstant;
     } else {
-      positional.push_back(arg);
+      throw UsageError("bad value '" + std::string(mode) +
+                       "' for --cell-data: expected average or constant");
     }
-  }
+  });
+  commandLine.parse(argc, argv);
+  if (options.help || options.version) return options;
+  const std::vector<std::string>& positional = commandLine.positionals();
   if (positional.size() != 2) throw UsageError("expected IN and OUT (see --help)");
   options.input = positional[0];
   options.output = positional[1];
@@ -146,7 +123,7 @@ int run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return pbvr::tools::runTool("pbvr-convert", [&] {
     const Options options = parse(argc, argv);
     if (options.help) {
       std::cout << kHelp;
@@ -157,11 +134,5 @@ int main(int argc, char** argv) {
       return 0;
     }
     return run(options);
-  } catch (const UsageError& error) {
-    pbvr::tools::reportError("pbvr-convert", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    pbvr::tools::reportError("pbvr-convert", error.what());
-    return 1;
-  }
+  });
 }
