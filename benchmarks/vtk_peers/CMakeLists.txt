@@ -19,9 +19,8 @@ foreach(_pbvr_target IN LISTS _pbvr_peers_imported)
 endforeach()
 
 add_executable(bench_vtk_peers main.cpp options.cpp vtk_scene.cpp)
-target_link_libraries(bench_vtk_peers PRIVATE pbvr ${VTK_LIBRARIES})
+target_link_libraries(bench_vtk_peers PRIVATE pbvr pbvr_tool_support ${VTK_LIBRARIES})
 target_compile_options(bench_vtk_peers PRIVATE -Wall -Wextra -Wpedantic)
 # The object factories (the OpenGL render window, the OpenGL PT mapper) are
 # registered by VTK's generated initialisers, not by linking alone.
 vtk_module_autoinit(TARGETS bench_vtk_peers MODULES ${VTK_LIBRARIES})
-target_include_directories(bench_vtk_peers PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)

@@ -29,7 +29,7 @@
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 
-#include "cli_text.hpp"
+#include "command_line.hpp"
 #include "options.hpp"
 #include "pbvr/camera.hpp"
 #include "pbvr/image.hpp"
@@ -320,18 +320,12 @@ int run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return pbvr::tools::runTool("bench_vtk_peers", [&] {
     const Options options = pbvr::peers::parseOptions(argc, argv);
     if (options.help) {
       std::cout << pbvr::peers::helpText();
       return 0;
     }
     return run(options);
-  } catch (const UsageError& error) {
-    pbvr::tools::reportError("bench_vtk_peers", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    pbvr::tools::reportError("bench_vtk_peers", error.what());
-    return 1;
-  }
+  });
 }

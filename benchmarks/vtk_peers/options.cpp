@@ -1,80 +1,57 @@
 // bench_vtk_peers: command-line parsing.
 #include "options.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <string_view>
-#include <system_error>
 
+#include "cli_numbers.hpp"
 #include "cli_text.hpp"
+#include "command_line.hpp"
 
 namespace pbvr::peers {
 
 namespace {
 
-using namespace std::string_literals;
 using tools::parseWhole;
 using tools::split;
+using tools::throwBadValue;
 
-[[noreturn]] void throwBadValue(std::string_view option, std::string_view value,
-                                std::string_view expected) {
-  throw UsageError("bad value '"s.append(value) + "' for " + std::string(option) + ": expected " +
-                   std::string(expected));
+double number(std::string_view option, std::string_view text, std::string_view expected) {
+  return tools::parseDouble(option, text, expected);
 }
 
-// Walks the arguments; every option takes its value(s) from the words after it.
-class ArgumentReader {
- public:
-  ArgumentReader(int argc, const char* const* argv) : args_(argv + 1, argv + argc) {}
+double positive(std::string_view option, std::string_view text) {
+  const double value = number(option, text, "a positive number");
+  if (!(value > 0.0)) throwBadValue(option, std::to_string(value), "a positive number");
+  return value;
+}
 
-  bool done() const { return next_ >= args_.size(); }
-  std::string_view option() { return args_[next_++]; }
-
-  std::string_view word(std::string_view option, std::string_view metavar) {
-    if (done()) throw UsageError(std::string(option) + " needs a value: " + std::string(metavar));
-    return args_[next_++];
-  }
-
-  double number(std::string_view option, std::string_view expected) {
-    const std::string_view text = word(option, expected);
-    double value = 0.0;
-    if (!parseWhole(text, value) || !std::isfinite(value)) throwBadValue(option, text, expected);
-    return value;
-  }
-
-  double positive(std::string_view option) {
-    const double value = number(option, "a positive number");
-    if (!(value > 0.0)) throwBadValue(option, std::to_string(value), "a positive number");
-    return value;
-  }
-
-  // `count` numbers, as separate words (--range 0 1) or as one comma-separated
-  // word, as pbvr-render writes them (--range 0,1).
-  std::vector<double> numbers(std::string_view option, std::size_t count,
-                              std::string_view expected) {
-    std::vector<std::string_view> parts;
-    const std::string_view first = word(option, expected);
-    if (first.find(',') != std::string_view::npos) {
-      parts = split(first, ',');
-    } else {
-      parts.push_back(first);
-      while (parts.size() < count) parts.push_back(word(option, expected));
-    }
+// `count` numbers, as separate words (--range 0 1) or as one comma-separated
+// word, as pbvr-render writes them (--range 0,1).
+std::vector<double> numbers(std::string_view option, const std::vector<std::string>& words,
+                            std::size_t count, std::string_view expected) {
+  const std::string& first = words.front();
+  std::vector<std::string_view> parts;
+  if (first.find(',') != std::string::npos) {
+    parts = split(first, ',');
     if (parts.size() != count) throwBadValue(option, first, expected);
-    std::vector<double> values;
-    for (const std::string_view part : parts) {
-      double value = 0.0;
-      if (!parseWhole(part, value) || !std::isfinite(value)) throwBadValue(option, part, expected);
-      values.push_back(value);
-    }
-    return values;
+  } else {
+    if (words.size() < count)
+      throw UsageError(std::string(option) + " needs a value: " + std::string(expected));
+    parts.assign(words.begin(), words.end());
   }
-
- private:
-  std::vector<std::string_view> args_;
-  std::size_t next_ = 0;
-};
+  std::vector<double> values;
+  for (const std::string_view part : parts) {
+    double value = 0.0;
+    if (!parseWhole(part, value) || !std::isfinite(value)) throwBadValue(option, part, expected);
+    values.push_back(value);
+  }
+  // A comma list is one word: the words after it are no values.
+  if (first.find(',') != std::string::npos && words.size() > 1)
+    throw UsageError("unknown option '" + words[1] + "' (see --help)");
+  return values;
+}
 
 float toFloat(std::string_view option, double value) {
   if (std::abs(value) > std::numeric_limits<float>::max())
@@ -148,89 +125,88 @@ const char* integratorName(IntegratorKind integrator) {
 
 Options parseOptions(int argc, const char* const* argv) {
   Options o;
-  ArgumentReader args(argc, argv);
-  while (!args.done()) {
-    const std::string_view option = args.option();
-    if (option == "--help" || option == "-h") {
-      o.help = true;
-      return o;
-    } else if (option == "--mesh") {
-      o.meshPath = args.word(option, "FILE");
-    } else if (option == "--field") {
-      o.fieldName = args.word(option, "NAME");
-    } else if (option == "--tf") {
-      o.transferFunction = args.word(option, "PRESET|FILE");
-    } else if (option == "--opacity") {
-      const double value = args.number(option, "a number in [0, 1]");
-      if (!(value >= 0.0 && value <= 1.0))
-        throwBadValue(option, std::to_string(value), "a number in [0, 1]");
-      o.maxOpacity = static_cast<float>(value);
-      o.maxOpacitySet = true;
-    } else if (option == "--range") {
-      const std::vector<double> v = args.numbers(option, 2, "MIN MAX");
-      o.range = std::pair{toFloat(option, v[0]), toFloat(option, v[1])};
-    } else if (option == "--unit-distance") {
-      o.unitDistance = args.positive(option);
-      o.unitDistanceSet = true;
-    } else if (option == "--unit-distance-diagonal") {
-      o.unitDistanceOfDiagonal = args.positive(option);
-    } else if (option == "--size") {
-      parseSize(option, args.word(option, "WxH"), o);
-    } else if (option == "--azimuth") {
-      o.azimuthDegrees = args.number(option, "an angle in degrees");
-    } else if (option == "--elevation") {
-      o.elevationDegrees = args.number(option, "an angle in degrees");
-    } else if (option == "--fov") {
-      o.fovYDegrees = args.number(option, "an angle in degrees");
-      if (!(o.fovYDegrees > 0.0 && o.fovYDegrees < 180.0))
-        throwBadValue(option, std::to_string(o.fovYDegrees), "an angle in (0, 180)");
-    } else if (option == "--background") {
-      constexpr std::string_view kExpected = "R G B with each channel in [0, 1]";
-      const std::vector<double> rgb = args.numbers(option, 3, kExpected);
-      for (const double channel : rgb) {
-        if (!(channel >= 0.0 && channel <= 1.0))
-          throwBadValue(option, std::to_string(channel), kExpected);
-      }
-      o.background = {static_cast<float>(rgb[0]), static_cast<float>(rgb[1]),
-                      static_cast<float>(rgb[2]), 1.0f};
-    } else if (option == "--mapper") {
-      o.mappers = parseMappers(option, args.word(option, "pt|zsweep|raycast|all"));
-    } else if (option == "--integrator") {
-      const std::string_view value = args.word(option, "partial|preintegration|linear|default");
-      if (value == "partial") {
-        o.integrator = IntegratorKind::PartialPreIntegration;
-      } else if (value == "preintegration") {
-        o.integrator = IntegratorKind::PreIntegration;
-      } else if (value == "linear") {
-        o.integrator = IntegratorKind::Linear;
-      } else if (value == "default") {
-        o.integrator = IntegratorKind::VtkDefault;
-      } else {
-        throwBadValue(option, value, "partial, preintegration, linear or default");
-      }
-    } else if (option == "--opacity-input") {
-      const std::string_view value = args.word(option, "matched|raw");
-      if (value == "matched") {
-        o.opacityInput = OpacityInput::Matched;
-      } else if (value == "raw") {
-        o.opacityInput = OpacityInput::Raw;
-      } else {
-        throwBadValue(option, value, "matched or raw");
-      }
-    } else if (option == "--frames") {
-      const std::string_view value = args.word(option, "N");
-      if (!parseWhole(value, o.frames) || o.frames < 1)
-        throwBadValue(option, value, "a whole number >= 1");
-    } else if (option == "--out-prefix") {
-      o.outPrefix = args.word(option, "PATH");
-    } else if (option == "--reference") {
-      o.referencePath = args.word(option, "REF.pfm");
-    } else if (option == "--csv") {
-      o.csvPath = args.word(option, "FILE");
-    } else {
-      throw UsageError("unknown option '"s.append(option) + "' (see --help)");
+  tools::CommandLine commandLine(/*positionals=*/false);
+  using Value = std::string_view;
+  commandLine.stopFlag("-h,--help", o.help);
+  commandLine.option("--mesh", "FILE", [&](Value, Value value) { o.meshPath = value; });
+  commandLine.option("--field", "NAME", [&](Value, Value value) { o.fieldName = value; });
+  commandLine.option("--tf", "PRESET|FILE",
+                     [&](Value, Value value) { o.transferFunction = value; });
+  commandLine.option("--opacity", "a number in [0, 1]", [&](Value option, Value text) {
+    const double value = number(option, text, "a number in [0, 1]");
+    if (!(value >= 0.0 && value <= 1.0))
+      throwBadValue(option, std::to_string(value), "a number in [0, 1]");
+    o.maxOpacity = static_cast<float>(value);
+    o.maxOpacitySet = true;
+  });
+  commandLine.words("--range", "MIN MAX", 1, 2, [&](Value option, const auto& words) {
+    const std::vector<double> v = numbers(option, words, 2, "MIN MAX");
+    o.range = std::pair{toFloat(option, v[0]), toFloat(option, v[1])};
+  });
+  commandLine.option("--unit-distance", "a positive number", [&](Value option, Value text) {
+    o.unitDistance = positive(option, text);
+    o.unitDistanceSet = true;
+  });
+  commandLine.option(
+      "--unit-distance-diagonal", "a positive number",
+      [&](Value option, Value text) { o.unitDistanceOfDiagonal = positive(option, text); });
+  commandLine.option("--size", "WxH",
+                     [&](Value option, Value text) { parseSize(option, text, o); });
+  commandLine.option("--azimuth", "an angle in degrees", [&](Value option, Value text) {
+    o.azimuthDegrees = number(option, text, "an angle in degrees");
+  });
+  commandLine.option("--elevation", "an angle in degrees", [&](Value option, Value text) {
+    o.elevationDegrees = number(option, text, "an angle in degrees");
+  });
+  commandLine.option("--fov", "an angle in degrees", [&](Value option, Value text) {
+    o.fovYDegrees = number(option, text, "an angle in degrees");
+    if (!(o.fovYDegrees > 0.0 && o.fovYDegrees < 180.0))
+      throwBadValue(option, std::to_string(o.fovYDegrees), "an angle in (0, 180)");
+  });
+  constexpr std::string_view kRgb = "R G B with each channel in [0, 1]";
+  commandLine.words("--background", std::string(kRgb), 1, 3, [&](Value option, const auto& words) {
+    const std::vector<double> rgb = numbers(option, words, 3, kRgb);
+    for (const double channel : rgb) {
+      if (!(channel >= 0.0 && channel <= 1.0)) throwBadValue(option, std::to_string(channel), kRgb);
     }
-  }
+    o.background = {static_cast<float>(rgb[0]), static_cast<float>(rgb[1]),
+                    static_cast<float>(rgb[2]), 1.0f};
+  });
+  commandLine.option("--mapper", "pt|zsweep|raycast|all",
+                     [&](Value option, Value value) { o.mappers = parseMappers(option, value); });
+  commandLine.option("--integrator", "partial|preintegration|linear|default",
+                     [&](Value option, Value value) {
+                       if (value == "partial") {
+                         o.integrator = IntegratorKind::PartialPreIntegration;
+                       } else if (value == "preintegration") {
+                         o.integrator = IntegratorKind::PreIntegration;
+                       } else if (value == "linear") {
+                         o.integrator = IntegratorKind::Linear;
+                       } else if (value == "default") {
+                         o.integrator = IntegratorKind::VtkDefault;
+                       } else {
+                         throwBadValue(option, value, "partial, preintegration, linear or default");
+                       }
+                     });
+  commandLine.option("--opacity-input", "matched|raw", [&](Value option, Value value) {
+    if (value == "matched") {
+      o.opacityInput = OpacityInput::Matched;
+    } else if (value == "raw") {
+      o.opacityInput = OpacityInput::Raw;
+    } else {
+      throwBadValue(option, value, "matched or raw");
+    }
+  });
+  commandLine.option("--frames", "N", [&](Value option, Value value) {
+    if (!parseWhole(value, o.frames) || o.frames < 1)
+      throwBadValue(option, value, "a whole number >= 1");
+  });
+  commandLine.option("--out-prefix", "PATH", [&](Value, Value value) { o.outPrefix = value; });
+  commandLine.option("--reference", "REF.pfm",
+                     [&](Value, Value value) { o.referencePath = value; });
+  commandLine.option("--csv", "FILE", [&](Value, Value value) { o.csvPath = value; });
+  commandLine.parse(argc, argv);
+  if (o.help) return o;
   checkCombinations(o);
   return o;
 }

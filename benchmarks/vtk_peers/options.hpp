@@ -6,21 +6,18 @@
 #pragma once
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "command_line.hpp"
 #include "pbvr/color.hpp"
 
 namespace pbvr::peers {
 
 /// A command line that cannot run; the program exits with status 2 for these
 /// and 1 for failures at run time.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using UsageError = tools::UsageError;
 
 enum class MapperKind { ProjectedTetrahedra, ZSweep, RayCast };
 
