@@ -37,7 +37,7 @@ add_custom_command(TARGET bench_render POST_BUILD
 
 # Run time against image error (plain executable: it writes a CSV, see README.md).
 add_executable(bench_error_vs_time error_vs_time.cpp)
-target_link_libraries(bench_error_vs_time PRIVATE pbvr)
+target_link_libraries(bench_error_vs_time PRIVATE pbvr pbvr_tool_support)
 target_compile_options(bench_error_vs_time PRIVATE -Wall -Wextra -Wpedantic)
 
 # Reading VTK files through the adapter: a separate executable, so that

@@ -17,15 +17,17 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "cli_numbers.hpp"
+#include "cli_text.hpp"
+#include "command_line.hpp"
 #include "pbvr/pbvr.hpp"
 
 namespace pbvr {
@@ -48,72 +50,81 @@ struct Options {
   bool referencesOnly = false;
 };
 
-[[noreturn]] void usage(const std::string& message) {
-  throw InvalidArgumentError(
-      message +
-      "\nusage: bench_error_vs_time --mesh FILE [--field NAME] [--label NAME] [--tf PRESET]"
-      " [--opacity A] [--unit-distance D] [--size WxH] [--azimuth DEG] [--elevation DEG]"
-      " [--backend cpu|cuda|auto] [--levels 1,2,4] [--particles 1000000,4000000]"
-      " [--max-frames N] [--reference-rays N] [--cache-dir DIR] [--csv FILE]"
-      " [--references-only]");
-}
+constexpr std::string_view kUsage =
+    "Usage: bench_error_vs_time --mesh FILE [--field NAME] [--label NAME] [--tf PRESET]\n"
+    "  [--opacity A] [--unit-distance D] [--size WxH] [--azimuth DEG] [--elevation DEG]\n"
+    "  [--backend cpu|cuda|auto] [--levels 1,2,4] [--particles 1000000,4000000]\n"
+    "  [--max-frames N] [--reference-rays N] [--cache-dir DIR] [--csv FILE]\n"
+    "  [--references-only]\n"
+    "Exit status: 0 success, 1 run-time error, 2 usage error.\n";
 
-template <typename T>
-std::vector<T> parseList(const std::string& text) {
+/// A comma list of at least one value, each parsed by `parse`.
+template <typename T, typename Parse>
+std::vector<T> parseList(std::string_view option, std::string_view text, Parse parse) {
   std::vector<T> values;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, ',')) values.push_back(static_cast<T>(std::stod(part)));
-  if (values.empty()) usage("empty list '" + text + "'");
+  for (const std::string_view part : tools::split(text, ',')) values.push_back(parse(option, part));
   return values;
 }
 
-Options parse(int argc, char** argv) {
+Options parse(int argc, char** argv, bool& help) {
+  using tools::UsageError;
+  using Value = std::string_view;
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--references-only") {
-      o.referencesOnly = true;
-      continue;
-    }
-    if (i + 1 >= argc) usage("missing value for " + arg);
-    const std::string value = argv[++i];
-    if (arg == "--mesh")
-      o.mesh = value;
-    else if (arg == "--field")
-      o.field = value;
-    else if (arg == "--label")
-      o.label = value;
-    else if (arg == "--tf")
-      o.tf = value;
-    else if (arg == "--opacity")
-      o.opacity = std::stof(value);
-    else if (arg == "--unit-distance")
-      o.unitDistance = std::stod(value);
-    else if (arg == "--size") {
-      if (std::sscanf(value.c_str(), "%dx%d", &o.width, &o.height) != 2) usage("bad --size");
-    } else if (arg == "--azimuth")
-      o.azimuth = std::stod(value);
-    else if (arg == "--elevation")
-      o.elevation = std::stod(value);
-    else if (arg == "--backend")
+  tools::CommandLine commandLine(/*positionals=*/false);
+  commandLine.stopFlag("-h,--help", help);
+  commandLine.flag("--references-only", [&] { o.referencesOnly = true; });
+  commandLine.option("--mesh", "FILE", [&](Value, Value value) { o.mesh = value; });
+  commandLine.option("--field", "NAME", [&](Value, Value value) { o.field = value; });
+  commandLine.option("--label", "NAME", [&](Value, Value value) { o.label = value; });
+  commandLine.option("--tf", "PRESET", [&](Value, Value value) { o.tf = value; });
+  commandLine.option("--opacity", "A", [&](Value option, Value value) {
+    o.opacity = tools::parseFloat(option, value, "a number in [0, 1]");
+    if (!(o.opacity >= 0.0f && o.opacity <= 1.0f))
+      tools::throwBadValue(option, value, "a number in [0, 1]");
+  });
+  commandLine.option("--unit-distance", "D", [&](Value option, Value value) {
+    o.unitDistance = tools::parseDouble(option, value, "a number >= 0 (0: 1/20 of the diagonal)");
+    if (!(o.unitDistance >= 0.0))
+      tools::throwBadValue(option, value, "a number >= 0 (0: 1/20 of the diagonal)");
+  });
+  commandLine.option("--size", "WxH", [&](Value option, Value value) {
+    const std::vector<std::string_view> parts = tools::split(value, 'x');
+    if (parts.size() != 2 || !tools::parseWhole(parts[0], o.width) ||
+        !tools::parseWhole(parts[1], o.height) || o.width < 1 || o.height < 1)
+      tools::throwBadValue(option, value, "WxH, e.g. 512x512");
+  });
+  commandLine.option("--azimuth", "DEG", [&](Value option, Value value) {
+    o.azimuth = tools::parseDouble(option, value, "an angle in degrees");
+  });
+  commandLine.option("--elevation", "DEG", [&](Value option, Value value) {
+    o.elevation = tools::parseDouble(option, value, "an angle in degrees");
+  });
+  commandLine.option("--backend", "cpu|cuda|auto", [&](Value option, Value value) {
+    try {
       o.backend = parseBackendKind(value);
-    else if (arg == "--levels")
-      o.levels = parseList<int>(value);
-    else if (arg == "--particles")
-      o.budgets = parseList<std::uint64_t>(value);
-    else if (arg == "--max-frames")
-      o.maxFrames = std::stoi(value);
-    else if (arg == "--reference-rays")
-      o.referenceRays = std::stoi(value);
-    else if (arg == "--cache-dir")
-      o.cacheDir = value;
-    else if (arg == "--csv")
-      o.csv = value;
-    else
-      usage("unknown option " + arg);
-  }
-  if (o.mesh.empty()) usage("--mesh is required");
+    } catch (const InvalidArgumentError&) {
+      tools::throwBadValue(option, value, "auto, cpu or cuda");
+    }
+  });
+  commandLine.option("--levels", "L,L,...", [&](Value option, Value value) {
+    o.levels = parseList<int>(option, value, [](Value name, Value part) {
+      return tools::parseIntegerInRange(name, part, 1, 16);
+    });
+  });
+  commandLine.option("--particles", "N,N,...", [&](Value option, Value value) {
+    o.budgets = parseList<std::uint64_t>(option, value, tools::parseCount);
+  });
+  commandLine.option("--max-frames", "N", [&](Value option, Value value) {
+    o.maxFrames = tools::parseIntegerInRange(option, value, 1, 1000000);
+  });
+  commandLine.option("--reference-rays", "N", [&](Value option, Value value) {
+    o.referenceRays = tools::parseIntegerInRange(option, value, 1, 64);
+  });
+  commandLine.option("--cache-dir", "DIR", [&](Value, Value value) { o.cacheDir = value; });
+  commandLine.option("--csv", "FILE", [&](Value, Value value) { o.csv = value; });
+  commandLine.parse(argc, argv);
+  if (help) return o;
+  if (o.mesh.empty()) throw UsageError("missing --mesh FILE (see --help)");
   if (o.label.empty()) o.label = std::filesystem::path(o.mesh).stem().string();
   return o;
 }
@@ -279,11 +290,14 @@ void run(const Options& o) {
 }  // namespace pbvr
 
 int main(int argc, char** argv) {
-  try {
-    pbvr::run(pbvr::parse(argc, argv));
+  return pbvr::tools::runTool("bench_error_vs_time", [&] {
+    bool help = false;
+    const pbvr::Options options = pbvr::parse(argc, argv, help);
+    if (help) {
+      std::cout << pbvr::kUsage;
+      return 0;
+    }
+    pbvr::run(options);
     return 0;
-  } catch (const std::exception& error) {
-    std::cerr << "bench_error_vs_time: error: " << error.what() << '\n';
-    return 1;
-  }
+  });
 }
