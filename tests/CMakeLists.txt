@@ -40,6 +40,13 @@ find_package(ZLIB REQUIRED)  # only to check the PNG writer's deflate stream
 target_link_libraries(pbvr_tests PRIVATE pbvr GTest::gtest GTest::gtest_main ZLIB::ZLIB)
 gtest_discover_tests(pbvr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# tools/common (the programs' command line and stats JSON): its own binary, so
+# the library's tests link neither CLI11 nor nlohmann-json.
+add_executable(pbvr_tool_tests tools/test_command_line.cpp tools/test_stats_json.cpp)
+target_link_libraries(pbvr_tool_tests PRIVATE pbvr_tool_support nlohmann_json::nlohmann_json
+                      GTest::gtest GTest::gtest_main)
+gtest_discover_tests(pbvr_tool_tests DISCOVERY_TIMEOUT 60)
+
 add_subdirectory(cli)
 if(PBVR_WITH_VTK)
   add_subdirectory(vtk)

@@ -163,7 +163,6 @@ TEST_P(OpacityMode, TheBudgetCapsTheCandidatesAndTheStatsSaySo) {
   EXPECT_DOUBLE_EQ(capped.stats.expectedCandidates, free.stats.expectedCandidates);
   EXPECT_NEAR(capped.stats.densityScale, 1000.0 / free.stats.expectedCandidates, 1e-12);
   EXPECT_NEAR(static_cast<double>(capped.stats.particlesGenerated), 1000.0, 5.0 * 31.7);
-  EXPECT_NE(capped.stats.toJson().find("\"budget_capped\":true"), std::string::npos);
 }
 
 PBVR_INSTANTIATE_FOR_BACKENDS(OpacityMode);

@@ -37,8 +37,6 @@ struct FrameStats {
 
   /// Milliseconds of stage `name`, or 0 when it did not run.
   double stage(const std::string& name) const;
-  /// JSON object with the fields above (stageMs as the object "ms").
-  std::string toJson() const;
 };
 
 }  // namespace pbvr
