@@ -17,6 +17,20 @@ file(WRITE ${_cli_dir}/unknown_suffix.xyz "0 0 0\n")
 file(WRITE ${_cli_dir}/ramp.tf "range 0.2 1.0\n0 0 0 1 0\n0.5 0 1 0 0.2\n1 1 0 0 0.8\n")
 file(WRITE ${_cli_dir}/malformed.tf "0.5 1 1\n")
 
+# Decodes an image a test wrote and checks its size and that something was drawn.
+add_executable(pbvr_check_image check_image.cpp)
+find_package(ZLIB REQUIRED)
+target_link_libraries(pbvr_check_image PRIVATE ZLIB::ZLIB)
+
+# pbvr_cli_check_image(TEST FILE W H [R,G,B]): after TEST, which wrote FILE, the
+# test TEST.image checks FILE is a W x H PNG/PFM not wholly the background R,G,B.
+function(pbvr_cli_check_image render_test file width height)
+  add_test(NAME ${render_test}.image
+           COMMAND pbvr_check_image ${file} ${width} ${height} ${ARGN})
+  set_property(TEST ${render_test} APPEND PROPERTY FIXTURES_SETUP ${render_test}.wrote)
+  set_tests_properties(${render_test}.image PROPERTIES FIXTURES_REQUIRED ${render_test}.wrote)
+endfunction()
+
 # --- help and version ---
 
 # Every option that --help must document; check_help.cmake wants each one at
@@ -55,6 +69,7 @@ add_test(NAME cli.stats_json
                  -DWIDTH=64 -DHEIGHT=48 -DBACKEND=cpu -DCELLS=12936 -DCELLS_SKIPPED=1
                  -DBUDGET=200000 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.cmake)
 set_tests_properties(cli.stats_json PROPERTIES FIXTURES_REQUIRED cli_spx)
+pbvr_cli_check_image(cli.render_spx ${_cli_dir}/spx.png 64 48)
 
 # --- other successful command lines ---
 
@@ -86,6 +101,12 @@ add_test(NAME cli.render_constant_field
          COMMAND ${_cli_exe} ${_cli_dir}/constant_field.pbvm -o ${_cli_dir}/constant.png
                  --size 16x16 --particles 1000 --backend cpu --quiet)
 
+pbvr_cli_check_image(cli.render_options ${_cli_dir}/options.png 40 30 0.1,0.2,0.3)
+pbvr_cli_check_image(cli.render_untimed ${_cli_dir}/untimed.png 32 24)
+pbvr_cli_check_image(cli.render_orbit ${_cli_dir}/orbit.png 32 32)
+pbvr_cli_check_image(cli.render_tf_file ${_cli_dir}/tf_file.png 32 32)
+pbvr_cli_check_image(cli.render_constant_field ${_cli_dir}/constant.png 16 16)
+
 # The opacity-correct mode with progressive frames, written losslessly; then the
 # reference image of the same scene.
 add_test(NAME cli.render_opacity_frames
@@ -99,6 +120,8 @@ add_test(NAME cli.render_reference
                  --unit-distance 0.5 --opacity 0.5 --reference --reference-rays 2)
 set_tests_properties(cli.render_reference PROPERTIES
                      PASS_REGULAR_EXPRESSION "^pbvr-render: reference, 3072 rays, [0-9]+ segments")
+pbvr_cli_check_image(cli.render_opacity_frames ${_cli_dir}/opacity.pfm 32 24)
+pbvr_cli_check_image(cli.render_reference ${_cli_dir}/reference.pfm 32 24)
 # --info describes a mesh and renders nothing: no -o needed.
 add_test(NAME cli.info_spx COMMAND ${_cli_exe} --info ${_cli_spx})
 set_tests_properties(cli.info_spx PROPERTIES

@@ -24,6 +24,9 @@ add_test(NAME cli.render_exodus
                  --particles 100k --backend cpu --field V:magnitude)
 set_tests_properties(cli.render_exodus PROPERTIES
                      PASS_REGULAR_EXPRESSION "^pbvr-render: cpu .*44832 cells.* -> ")
+pbvr_cli_check_image(cli.render_fire_ug_hex ${_cli_dir}/fire.png 48 48)
+pbvr_cli_check_image(cli.render_cell_constant ${_cli_dir}/can.png 48 48)
+pbvr_cli_check_image(cli.render_exodus ${_cli_dir}/disk.png 48 48)
 
 file(WRITE ${_cli_dir}/triangle_only.vtk
      "# vtk DataFile Version 3.0\ntriangle\nASCII\nDATASET UNSTRUCTURED_GRID\n"
@@ -62,6 +65,7 @@ add_test(NAME cli.convert.render_pbvm
 set_tests_properties(cli.convert.render_pbvm PROPERTIES
                      FIXTURES_REQUIRED cli_fire_pbvm
                      PASS_REGULAR_EXPRESSION "^pbvr-render: cpu .*62772 cells.* -> ")
+pbvr_cli_check_image(cli.convert.render_pbvm ${_cli_dir}/fire_pbvm.png 32 32)
 add_test(NAME cli.convert.to_vtu
          COMMAND ${_convert_exe} ${_cli_data}/can.vtu ${_cli_dir}/can_cells.vtu --field EQPS
                  --cell-data constant)
