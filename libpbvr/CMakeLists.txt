@@ -27,6 +27,7 @@ add_library(pbvr STATIC
   src/io/avs_ucd_reader.cpp
   src/io/pbvr_mesh_format.cpp
   src/io/pfm_format.cpp
+  src/io/png_row_filter.cpp
   src/io/png_writer.cpp
   src/io/read_mesh.cpp
   src/reference/ray_integrator.cpp
@@ -46,6 +47,11 @@ target_compile_features(pbvr PUBLIC cxx_std_20)
 target_compile_options(pbvr PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
 target_link_libraries(pbvr PUBLIC Threads::Threads)
+# The PNG writer deflates with zlib. PRIVATE: no pbvr header includes zlib.h,
+# but a static pbvr still hands the link to its consumers, so the installed
+# package config finds ZLIB too.
+find_package(ZLIB REQUIRED)
+target_link_libraries(pbvr PRIVATE ZLIB::ZLIB)
 # The batched sampler must round as the scalar core code does (and as nvcc
 # with --fmad=false does): no fused multiply-adds, even where the target has them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

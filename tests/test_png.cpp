@@ -1,19 +1,30 @@
-// The PNG writer is checked against zlib (crc32, adler32, uncompress), an
-// implementation independent of the one under test.
+// The PNG writer is checked against zlib (crc32, uncompress, which also checks
+// the Adler-32) and against a row unfilter written here from the PNG
+// specification, independent of the filters under test.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "io/png_row_filter.hpp"
+#include "pbvr/camera.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/image.hpp"
+#include "pbvr/mesh_generators.hpp"
+#include "pbvr/renderer.hpp"
+#include "pbvr/scene.hpp"
+#include "pbvr/transfer_function.hpp"
 
 namespace {
 
@@ -74,17 +85,83 @@ Bytes inflate(const Bytes& z, std::size_t expectedSize) {
   return raw;
 }
 
-// Filter byte 0, then RGBA bytes, per row: what the decoder must get back.
-Bytes expectedScanlines(const pbvr::Image& image, std::uint8_t (*toByte)(float)) {
+// Undoes one filtered row in place (PNG specification, section 9.2), given
+// the unfiltered row above (zeros above the first row).
+void unfilterRow(std::uint8_t filter, std::uint8_t* row, const std::uint8_t* prior,
+                 std::size_t size) {
+  constexpr std::size_t bpp = 4;
+  for (std::size_t i = 0; i < size; ++i) {
+    const int left = i >= bpp ? row[i - bpp] : 0;
+    const int up = prior[i];
+    const int upperLeft = i >= bpp ? prior[i - bpp] : 0;
+    int prediction = 0;
+    switch (filter) {
+      case 0:
+        break;
+      case 1:
+        prediction = left;
+        break;
+      case 2:
+        prediction = up;
+        break;
+      case 3:
+        prediction = (left + up) / 2;
+        break;
+      case 4: {
+        const int p = left + up - upperLeft;
+        const int pa = std::abs(p - left), pb = std::abs(p - up), pc = std::abs(p - upperLeft);
+        prediction = (pa <= pb && pa <= pc) ? left : (pb <= pc ? up : upperLeft);
+        break;
+      }
+      default:
+        ADD_FAILURE() << "filter type " << int{filter};
+    }
+    row[i] = static_cast<std::uint8_t>(row[i] + prediction);
+  }
+}
+
+struct Decoded {
+  Bytes pixels;                       // RGBA bytes, row after row
+  std::vector<std::uint8_t> filters;  // the filter byte of each row
+};
+
+// Inflates the IDAT stream and unfilters every scanline.
+Decoded decodePixels(const Bytes& png, int width, int height) {
+  const std::size_t rowBytes = 4 * static_cast<std::size_t>(width);
+  const Bytes raw =
+      inflate(idatStream(chunksOf(png)), (rowBytes + 1) * static_cast<std::size_t>(height));
+  Decoded decoded;
+  EXPECT_EQ(raw.size(), (rowBytes + 1) * static_cast<std::size_t>(height));
+  if (raw.size() != (rowBytes + 1) * static_cast<std::size_t>(height)) return decoded;
+  Bytes prior(rowBytes, 0);
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* line = &raw[static_cast<std::size_t>(y) * (rowBytes + 1)];
+    Bytes row(line + 1, line + 1 + rowBytes);
+    unfilterRow(line[0], row.data(), prior.data(), rowBytes);
+    decoded.filters.push_back(line[0]);
+    decoded.pixels.insert(decoded.pixels.end(), row.begin(), row.end());
+    prior = row;
+  }
+  return decoded;
+}
+
+// RGBA bytes, per row: what the decoder must get back.
+Bytes expectedPixelBytes(const pbvr::Image& image, std::uint8_t (*toByte)(float)) {
   Bytes raw;
   for (int y = 0; y < image.height; ++y) {
-    raw.push_back(0);
     for (int x = 0; x < image.width; ++x) {
       const pbvr::Rgba& c = image.at(x, y);
       raw.insert(raw.end(), {toByte(c.r), toByte(c.g), toByte(c.b), toByte(c.a)});
     }
   }
   return raw;
+}
+
+// The size the former writer's stored (uncompressed) deflate blocks made.
+std::size_t storedPngSize(int width, int height) {
+  const std::size_t raw = (4 * static_cast<std::size_t>(width) + 1) * height;
+  const std::size_t zlib = 2 + raw + 5 * ((raw + 65534) / 65535) + 4;
+  return 8 + (12 + 13) + (12 + zlib) + 12;
 }
 
 std::uint8_t patternByte(float v) {
@@ -143,45 +220,190 @@ TEST(Png, PixelsAreClampedRoundedAndNanIsZero) {
   image.at(0, 1) = {0.501f, 0.499f, 0.0019f, 0.0021f};   // 128, 127, 0, 1
   image.at(1, 1) = {-0.0f, 1.0001f, 0.75f, 0.1f};        // 0, 255, 191, 26
   image.at(2, 1) = {1e-30f, 0.9999f, nan, 0.6f};         // 0, 255, 0, 153
-  const Bytes expected = {0, 0,   255, 128, 64, 0, 255, 0,   255, 1, 51,  254, 0,
-                          0, 128, 127, 0,   1,  0, 255, 191, 26,  0, 255, 0,   153};
-  const Bytes raw = inflate(idatStream(chunksOf(pbvr::encodePng(image))), expected.size());
-  EXPECT_EQ(raw, expected);
+  const Bytes expected = {0,   255, 128, 64, 0, 255, 0,   255, 1, 51,  254, 0,
+                          128, 127, 0,   1,  0, 255, 191, 26,  0, 255, 0,   153};
+  EXPECT_EQ(decodePixels(pbvr::encodePng(image), 3, 2).pixels, expected);
 }
 
-TEST(Png, LargeImagesUseSeveralStoredBlocks) {
-  // 300 x 200 RGBA: 200 * (1 + 1200) = 240200 raw bytes, 4 stored blocks.
+TEST(Png, LargeImagesRoundTripThroughOneZlibStream) {
   const pbvr::Image image = patternImage(300, 200);
-  const Bytes expected = expectedScanlines(image, patternByte);
-  ASSERT_EQ(expected.size(), 240200u);
-  const Bytes z = idatStream(chunksOf(pbvr::encodePng(image)));
-  EXPECT_EQ(inflate(z, expected.size()), expected);
-
-  // Walk the stream: zlib header, stored blocks of at most 65535 bytes with
-  // only the last one final, and the Adler-32 of the raw data at the end.
+  const Bytes png = pbvr::encodePng(image);
+  const Bytes z = idatStream(chunksOf(png));
   ASSERT_GE(z.size(), 6u);
   EXPECT_EQ((z[0] * 256 + z[1]) % 31, 0);
   EXPECT_EQ(z[0] & 0x0f, 8);  // deflate
-  std::size_t offset = 2, rawBytes = 0, blocks = 0;
-  bool final = false;
-  while (!final) {
-    ASSERT_LE(offset + 5, z.size());
-    final = z[offset] & 1;
-    EXPECT_EQ((z[offset] >> 1) & 3, 0) << "block " << blocks << " is not stored";
-    const unsigned len = z[offset + 1] | (z[offset + 2] << 8);
-    const unsigned nlen = z[offset + 3] | (z[offset + 4] << 8);
-    EXPECT_EQ(len ^ nlen, 0xffffu);
-    EXPECT_LE(len, 65535u);
-    offset += 5 + len;
-    rawBytes += len;
-    ++blocks;
+  // uncompress checks the stream's Adler-32 against what it inflated.
+  EXPECT_EQ(decodePixels(png, 300, 200).pixels, expectedPixelBytes(image, patternByte));
+}
+
+// Random rows of 1, 2, 3 and 7 pixels through every filter and back.
+TEST(Png, EveryRowFilterRoundTripsExactly) {
+  std::mt19937 random(15);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (const std::size_t pixels : {1u, 2u, 3u, 7u}) {
+    const std::size_t size = 4 * pixels;
+    for (int trial = 0; trial < 50; ++trial) {
+      Bytes row(size), prior(size);
+      for (std::uint8_t& b : row) b = static_cast<std::uint8_t>(byte(random));
+      for (std::uint8_t& b : prior) b = static_cast<std::uint8_t>(byte(random));
+      for (int type = 0; type < pbvr::detail::kPngRowFilterCount; ++type) {
+        Bytes filtered(size);
+        pbvr::detail::filterPngRow(static_cast<pbvr::detail::PngRowFilter>(type), row.data(),
+                                   prior.data(), size, filtered.data());
+        unfilterRow(static_cast<std::uint8_t>(type), filtered.data(), prior.data(), size);
+        EXPECT_EQ(filtered, row) << "filter " << type << ", " << pixels << " pixels";
+      }
+    }
   }
-  EXPECT_EQ(blocks, 4u);
-  EXPECT_EQ(rawBytes, expected.size());
-  ASSERT_EQ(offset + 4, z.size());
-  EXPECT_EQ(bigEndian32(&z[offset]),
-            static_cast<std::uint32_t>(adler32(adler32(0L, nullptr, 0), expected.data(),
-                                               static_cast<uInt>(expected.size()))));
+}
+
+TEST(Png, AdaptiveChoiceHasTheSmallestSignedSum) {
+  std::mt19937 random(16);
+  std::uniform_int_distribution<int> step(-3, 3);
+  const std::size_t size = 4 * 33;
+  Bytes prior(size), row(size);
+  for (int trial = 0; trial < 40; ++trial) {
+    // Gradients with small noise, the kind of row a render has.
+    for (std::size_t i = 0; i < size; ++i)
+      row[i] = static_cast<std::uint8_t>(prior[i] + (i / 4) * (trial % 5) + step(random));
+    Bytes out(size), scratch(size);
+    const pbvr::detail::PngRowFilter chosen = pbvr::detail::filterPngRowAdaptively(
+        row.data(), prior.data(), size, out.data(), scratch.data());
+    auto signedSum = [](const Bytes& bytes) {
+      long sum = 0;
+      for (const std::uint8_t b : bytes) sum += b < 128 ? b : 256 - b;
+      return sum;
+    };
+    Bytes expected(size);
+    pbvr::detail::filterPngRow(chosen, row.data(), prior.data(), size, expected.data());
+    EXPECT_EQ(out, expected);
+    for (int type = 0; type < pbvr::detail::kPngRowFilterCount; ++type) {
+      Bytes other(size);
+      pbvr::detail::filterPngRow(static_cast<pbvr::detail::PngRowFilter>(type), row.data(),
+                                 prior.data(), size, other.data());
+      EXPECT_LE(signedSum(out), signedSum(other)) << "filter " << type;
+    }
+    prior = row;
+  }
+}
+
+pbvr::Image imageOfBytes(int width, int height, const Bytes& bytes) {
+  pbvr::Image image(width, height);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    image.pixels[i] = {bytes[4 * i] / 255.0f, bytes[4 * i + 1] / 255.0f, bytes[4 * i + 2] / 255.0f,
+                       bytes[4 * i + 3] / 255.0f};
+  }
+  return image;
+}
+
+// Each row is made so that one filter predicts it best (exactly, but for
+// Paeth's first pixel), so the adaptive choice picks each of the five.
+TEST(Png, EachFilterIsChosenWhereItFits) {
+  const int width = 9;
+  const std::size_t rowBytes = 4 * width;
+  // mt19937's raw output is the same in every standard library (a
+  // distribution's is not), so the rows, and the choices, are fixed.
+  std::mt19937 random(17);
+  auto randomRow = [&] {
+    Bytes row(rowBytes);
+    for (std::uint8_t& b : row) b = static_cast<std::uint8_t>(random() >> 24);
+    return row;
+  };
+  std::vector<Bytes> rows;
+  rows.push_back(Bytes(rowBytes, 0));  // None: already zeros
+  rows.push_back(randomRow());         // (noise, to predict from)
+  rows.push_back(rows.back());         // Up: the row above again
+  Bytes sub(rowBytes);
+  for (std::size_t i = 0; i < rowBytes; ++i) sub[i] = static_cast<std::uint8_t>(37 * (i % 4) + 5);
+  rows.push_back(sub);  // Sub: one colour across the row
+  rows.push_back(randomRow());
+  Bytes average(rowBytes);
+  {
+    const Bytes& up = rows.back();
+    for (std::size_t i = 0; i < rowBytes; ++i)
+      average[i] = static_cast<std::uint8_t>(((i >= 4 ? average[i - 4] : 0) + up[i]) / 2);
+  }
+  rows.push_back(average);  // Average of left and up
+  // Paeth: under a flat row it predicts from the left (as Sub does), and
+  // from the row above for the first pixel (as Up does), so it alone leaves
+  // nothing but the first pixel's small difference.
+  rows.push_back(Bytes(rowBytes, 50));
+  rows.push_back(Bytes(rowBytes, 60));
+  const std::vector<std::pair<std::size_t, int>> expected = {
+      {0, 0}, {2, 2}, {3, 1}, {5, 3}, {7, 4}};  // (row, filter type)
+  for (const auto& [y, type] : expected) {
+    const Bytes& prior = y == 0 ? Bytes(rowBytes, 0) : rows[y - 1];
+    Bytes out(rowBytes), scratch(rowBytes);
+    const auto chosen = pbvr::detail::filterPngRowAdaptively(rows[y].data(), prior.data(), rowBytes,
+                                                             out.data(), scratch.data());
+    EXPECT_EQ(static_cast<int>(chosen), type) << "row " << y;
+    unfilterRow(static_cast<std::uint8_t>(chosen), out.data(), prior.data(), rowBytes);
+    EXPECT_EQ(out, rows[y]) << "row " << y;
+  }
+}
+
+// The encoder filters where a sample says it pays: a smooth image is
+// filtered (Sub and Up predict a gradient nearly exactly) and comes back exact.
+TEST(Png, SmoothImagesAreFilteredAndRoundTrip) {
+  const int width = 96, height = 80;
+  Bytes bytes(4 * static_cast<std::size_t>(width) * height);
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    const std::size_t pixel = i / 4, x = pixel % width, y = pixel / width;
+    bytes[i] = static_cast<std::uint8_t>((x * (i % 4 + 1) + y * 2 + (x * y) / 64) & 0xff);
+  }
+  const Decoded decoded =
+      decodePixels(pbvr::encodePng(imageOfBytes(width, height, bytes)), width, height);
+  EXPECT_EQ(decoded.pixels, bytes);
+  EXPECT_NE(std::count(decoded.filters.begin(), decoded.filters.end(), 0),
+            static_cast<std::ptrdiff_t>(decoded.filters.size()));
+}
+
+// Single pixels, rows and columns and odd sizes, of noise and of gradients.
+TEST(Png, EdgeAndOddSizesRoundTripExactly) {
+  std::mt19937 random(18);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const std::vector<std::pair<int, int>> sizes = {{1, 1}, {1, 9},   {11, 1}, {2, 3},
+                                                  {7, 5}, {13, 11}, {31, 17}};
+  for (const auto& [width, height] : sizes) {
+    const std::size_t count = 4 * static_cast<std::size_t>(width) * height;
+    Bytes noise(count), gradient(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      noise[i] = static_cast<std::uint8_t>(byte(random));
+      const std::size_t pixel = i / 4;
+      gradient[i] = static_cast<std::uint8_t>(3 * (pixel % width) + 5 * (pixel / width) + i % 4);
+    }
+    for (const Bytes* bytes : {&noise, &gradient}) {
+      const Decoded decoded =
+          decodePixels(pbvr::encodePng(imageOfBytes(width, height, *bytes)), width, height);
+      EXPECT_EQ(decoded.pixels, *bytes) << width << " x " << height;
+    }
+  }
+}
+
+// A small frame of a real render: it must come out exactly, and at a
+// fraction of what stored blocks took.
+TEST(Png, ARenderedFrameIsExactAndSmallerThanStoredBlocks) {
+  const pbvr::TetMesh mesh = pbvr::makeGradedBoxMesh({.cubesPerAxis = 8});
+  const pbvr::Scene scene(mesh.view(), "radial");
+  pbvr::RenderSettings settings;
+  settings.width = 240;
+  settings.height = 160;
+  settings.particleBudget = 200000;
+  pbvr::Renderer renderer(pbvr::BackendKind::Cpu);
+  pbvr::Image image = renderer
+                          .render(scene, pbvr::TransferFunction::preset("rainbow", 0.5f),
+                                  pbvr::Camera::frame(scene.bounds(), 1.5), settings)
+                          .image;
+  for (pbvr::Rgba& pixel : image.pixels) pixel.a = 1.0f;  // as pbvr-render writes it
+  const Bytes png = pbvr::encodePng(image);
+  auto toByte = [](float v) -> std::uint8_t {
+    if (!(v > 0.0f)) return 0;
+    if (v >= 1.0f) return 255;
+    return static_cast<std::uint8_t>(std::lround(static_cast<double>(v) * 255.0));
+  };
+  EXPECT_EQ(decodePixels(png, 240, 160).pixels, expectedPixelBytes(image, +toByte));
+  EXPECT_LT(png.size(), storedPngSize(240, 160) / 3)
+      << png.size() << " bytes against " << storedPngSize(240, 160) << " stored";
 }
 
 TEST(Png, RejectsEmptyAndInconsistentImages) {

@@ -1,7 +1,8 @@
-// PNG writer without a third-party library. The deflate stream uses stored
-// (uncompressed) blocks only: the files are larger than zlib would make them,
-// but the writer stays short, exact and dependency-free, and rendering, not
-// encoding, is what the library spends its time on.
+// PNG writer: 8-bit RGBA scanlines deflated by zlib, unfiltered or filtered
+// as libpng does by default (png_row_filter.hpp), whichever a sample of the
+// image says is smaller.
+#include <zlib.h>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -9,56 +10,30 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
+#include "io/png_row_filter.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/image.hpp"
 
 namespace pbvr {
 namespace {
 
+using detail::kPngBytesPerPixel;
+
 constexpr std::array<std::uint8_t, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-constexpr std::size_t kMaxStoredBlock = 65535;     // LEN is 16 bits
 constexpr std::size_t kMaxChunkData = 0x7fffffff;  // PNG chunk lengths are < 2^31
-
-constexpr std::array<std::uint32_t, 256> makeCrcTable() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t n = 0; n < 256; ++n) {
-    std::uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
-    table[n] = c;
-  }
-  return table;
-}
-
-constexpr std::array<std::uint32_t, 256> kCrcTable = makeCrcTable();
-
-std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
-  std::uint32_t c = 0xffffffffu;
-  for (std::size_t i = 0; i < size; ++i) c = kCrcTable[(c ^ data[i]) & 0xff] ^ (c >> 8);
-  return c ^ 0xffffffffu;
-}
-
-std::uint32_t adler32(const std::uint8_t* data, std::size_t size) {
-  constexpr std::uint32_t kModulus = 65521;
-  // 5552 is the most bytes whose sums cannot overflow 32 bits before the modulo.
-  constexpr std::size_t kRun = 5552;
-  std::uint32_t a = 1, b = 0;
-  while (size > 0) {
-    const std::size_t run = size < kRun ? size : kRun;
-    for (std::size_t i = 0; i < run; ++i) {
-      a += data[i];
-      b += a;
-    }
-    a %= kModulus;
-    b %= kModulus;
-    data += run;
-    size -= run;
-  }
-  return (b << 16) | a;
-}
+// zlib's level 3. On a 1200x800 spx.inp frame (unfiltered) it makes 224 kB
+// where level 1 makes 234 kB and level 6, zlib's default, 186 kB at about
+// twice the time; 9 takes ten times as long. The frame renders in a few
+// hundred milliseconds on two cores, and encoding has to stay a fraction of it.
+constexpr int kDeflateLevel = 3;
+// Output grows by at least this much per deflate call.
+constexpr std::size_t kDeflateStep = std::size_t{1} << 16;
 
 void appendBigEndian32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   out.push_back(static_cast<std::uint8_t>(v >> 24));
@@ -67,13 +42,16 @@ void appendBigEndian32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   out.push_back(static_cast<std::uint8_t>(v));
 }
 
+// `size` is at most kMaxChunkData, so it fits zlib's uInt.
 void appendChunk(std::vector<std::uint8_t>& out, const char (&type)[5], const std::uint8_t* data,
                  std::size_t size) {
   appendBigEndian32(out, static_cast<std::uint32_t>(size));
   const std::size_t crcBegin = out.size();
   out.insert(out.end(), type, type + 4);
-  out.insert(out.end(), data, data + size);
-  appendBigEndian32(out, crc32(out.data() + crcBegin, out.size() - crcBegin));
+  if (size > 0) out.insert(out.end(), data, data + size);
+  const uLong crc =
+      crc32(crc32(0L, Z_NULL, 0), out.data() + crcBegin, static_cast<uInt>(out.size() - crcBegin));
+  appendBigEndian32(out, static_cast<std::uint32_t>(crc));
 }
 
 std::uint8_t toByte(float v) {
@@ -82,45 +60,165 @@ std::uint8_t toByte(float v) {
   return static_cast<std::uint8_t>(std::lround(static_cast<double>(v) * 255.0));
 }
 
-// Scanlines of filter type 0 (None): one filter byte, then RGBA bytes.
-std::vector<std::uint8_t> filteredScanlines(const Image& image) {
-  const auto width = static_cast<std::size_t>(image.width);
-  std::vector<std::uint8_t> raw;
-  raw.reserve((width * 4 + 1) * static_cast<std::size_t>(image.height));
-  for (const Rgba* row = image.pixels.data(); row != image.pixels.data() + image.pixels.size();
-       row += width) {
-    raw.push_back(0);
-    for (std::size_t x = 0; x < width; ++x) {
-      raw.insert(raw.end(),
-                 {toByte(row[x].r), toByte(row[x].g), toByte(row[x].b), toByte(row[x].a)});
-    }
-  }
-  return raw;
+[[noreturn]] void throwZlibError(const char* call, int code, const z_stream& stream) {
+  const std::string detail = stream.msg != nullptr ? stream.msg : "no message";
+  if (code == Z_MEM_ERROR)
+    throw OutOfMemoryError(std::string("PNG encoding: zlib's ") + call + " ran out of memory");
+  throw Error(std::string("PNG encoding: zlib's ") + call + " failed with code " +
+              std::to_string(code) + " (" + detail + ")");
 }
 
-// A zlib stream (RFC 1950) holding `raw` in stored deflate blocks (RFC 1951).
-std::vector<std::uint8_t> zlibStored(const std::vector<std::uint8_t>& raw) {
-  std::vector<std::uint8_t> z;
-  z.reserve(raw.size() + 5 * (raw.size() / kMaxStoredBlock + 1) + 6);
-  // CMF 0x78: deflate with a 32 KiB window; FLG 0x01 makes CMF*256 + FLG a
-  // multiple of 31 (no dictionary, "fastest" level).
-  z.push_back(0x78);
-  z.push_back(0x01);
-  std::size_t offset = 0;
-  do {
-    const std::size_t size = std::min(kMaxStoredBlock, raw.size() - offset);
-    const bool last = offset + size == raw.size();
-    z.push_back(last ? 1 : 0);  // BFINAL, BTYPE = 00 (stored)
-    const auto len = static_cast<std::uint16_t>(size);
-    const auto nlen = static_cast<std::uint16_t>(~len);
-    z.insert(z.end(), {static_cast<std::uint8_t>(len), static_cast<std::uint8_t>(len >> 8),
-                       static_cast<std::uint8_t>(nlen), static_cast<std::uint8_t>(nlen >> 8)});
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(offset),
-             raw.begin() + static_cast<std::ptrdiff_t>(offset + size));
-    offset += size;
-  } while (offset < raw.size());
-  appendBigEndian32(z, adler32(raw.data(), raw.size()));
-  return z;
+// A zlib stream (RFC 1950) fed piece by piece; the compressed bytes collect
+// in one vector, which becomes the IDAT chunks.
+class Deflater {
+ public:
+  explicit Deflater(int level) {
+    const int code = deflateInit(&stream_, level);
+    if (code != Z_OK) throwZlibError("deflateInit", code, stream_);
+  }
+  ~Deflater() { deflateEnd(&stream_); }
+  Deflater(const Deflater&) = delete;
+  Deflater& operator=(const Deflater&) = delete;
+
+  void add(const std::uint8_t* data, std::size_t size) {
+    // avail_in is 32 bits: a row of a very wide image goes in several pieces.
+    while (size > 0) {
+      const std::size_t piece = std::min<std::size_t>(size, std::numeric_limits<uInt>::max());
+      stream_.next_in = const_cast<Bytef*>(data);  // zlib's API predates const; it only reads
+      stream_.avail_in = static_cast<uInt>(piece);
+      while (stream_.avail_in > 0) run(Z_NO_FLUSH);
+      data += piece;
+      size -= piece;
+    }
+  }
+
+  std::vector<std::uint8_t> finish() {
+    stream_.next_in = Z_NULL;
+    stream_.avail_in = 0;
+    while (run(Z_FINISH) != Z_STREAM_END) {
+    }
+    out_.resize(used_);
+    return std::move(out_);
+  }
+
+ private:
+  int run(int flush) {
+    const std::size_t step =
+        std::min<std::size_t>(std::max(kDeflateStep, used_ / 2), std::numeric_limits<uInt>::max());
+    out_.resize(used_ + step);
+    stream_.next_out = out_.data() + used_;
+    stream_.avail_out = static_cast<uInt>(step);
+    const int code = deflate(&stream_, flush);
+    // Z_BUF_ERROR only says that no progress was possible this call.
+    if (code != Z_OK && code != Z_STREAM_END && code != Z_BUF_ERROR)
+      throwZlibError("deflate", code, stream_);
+    used_ += step - stream_.avail_out;
+    return code;
+  }
+
+  z_stream stream_{};
+  std::vector<std::uint8_t> out_;
+  std::size_t used_ = 0;
+};
+
+// Scanline bytes, one row at a time: filter byte, then RGBA.
+class ScanlineWriter {
+ public:
+  explicit ScanlineWriter(std::size_t width)
+      : rowBytes_(width * kPngBytesPerPixel),
+        row_(rowBytes_),
+        prior_(rowBytes_, 0),  // the row above the first is zeros
+        line_(rowBytes_ + 1),
+        scratch_(rowBytes_) {}
+
+  /// The scanline of row y, filtered adaptively or not at all (filter byte 0).
+  /// The rows must come in order, except after restart().
+  const std::vector<std::uint8_t>& line(const Image& image, int y, bool filter) {
+    row_.swap(prior_);
+    toBytes(image, y, row_.data());
+    if (filter) {
+      line_[0] = static_cast<std::uint8_t>(detail::filterPngRowAdaptively(
+          row_.data(), prior_.data(), rowBytes_, line_.data() + 1, scratch_.data()));
+    } else {
+      line_[0] = 0;
+      std::copy(row_.begin(), row_.end(), line_.begin() + 1);
+    }
+    return line_;
+  }
+
+  /// The next line() is of row y, after any earlier row.
+  void restart(const Image& image, int y) {
+    if (y == 0)
+      std::fill(row_.begin(), row_.end(), std::uint8_t{0});
+    else
+      toBytes(image, y - 1, row_.data());
+  }
+
+ private:
+  void toBytes(const Image& image, int y, std::uint8_t* bytes) const {
+    const Rgba* pixels = &image.pixels[static_cast<std::size_t>(y) * image.width];
+    for (std::size_t x = 0; x < rowBytes_ / kPngBytesPerPixel; ++x, bytes += kPngBytesPerPixel) {
+      bytes[0] = toByte(pixels[x].r);
+      bytes[1] = toByte(pixels[x].g);
+      bytes[2] = toByte(pixels[x].b);
+      bytes[3] = toByte(pixels[x].a);
+    }
+  }
+
+  std::size_t rowBytes_;
+  std::vector<std::uint8_t> row_, prior_, line_, scratch_;
+};
+
+// Whether row filters make this image smaller. The noisy particle images pbvr
+// renders compress best unfiltered (by 3-30% on spx.inp frames), smooth ones
+// (the exact reference, many averaged frames) best filtered (by 20%); the
+// per-row heuristics tried (libpng's sum of magnitudes, least entropy) cannot
+// tell them apart. So a sample, bands of kSampleBand rows every kSampleStride
+// (an eighth of the image), is deflated both ways at level 1.
+bool filteringPays(const Image& image) {
+  constexpr int kSampleBand = 8, kSampleStride = 64;
+  ScanlineWriter writer(static_cast<std::size_t>(image.width));
+  Deflater unfiltered(1), filtered(1);
+  for (int band = 0; band < image.height; band += kSampleStride) {
+    for (const bool filter : {false, true}) {
+      writer.restart(image, band);
+      for (int y = band; y < std::min(band + kSampleBand, image.height); ++y) {
+        const std::vector<std::uint8_t>& line = writer.line(image, y, filter);
+        (filter ? filtered : unfiltered).add(line.data(), line.size());
+      }
+    }
+  }
+  return filtered.finish().size() < unfiltered.finish().size();
+}
+
+// Each row is converted to bytes, filtered and deflated before the next, so
+// the scanlines never exist whole.
+std::vector<std::uint8_t> deflatedScanlines(const Image& image) {
+  const bool filter = filteringPays(image);
+  ScanlineWriter writer(static_cast<std::size_t>(image.width));
+  Deflater deflater(kDeflateLevel);
+  for (int y = 0; y < image.height; ++y) {
+    const std::vector<std::uint8_t>& line = writer.line(image, y, filter);
+    deflater.add(line.data(), line.size());
+  }
+  return deflater.finish();
+}
+
+std::vector<std::uint8_t> assemblePng(const Image& image) {
+  const std::vector<std::uint8_t> z = deflatedScanlines(image);
+  std::vector<std::uint8_t> png(kSignature.begin(), kSignature.end());
+  png.reserve(z.size() + 64 + 12 * (z.size() / kMaxChunkData + 1));
+  std::vector<std::uint8_t> header;
+  appendBigEndian32(header, static_cast<std::uint32_t>(image.width));
+  appendBigEndian32(header, static_cast<std::uint32_t>(image.height));
+  // Bit depth 8, colour type 6 (RGBA), deflate, adaptive filtering, no interlace.
+  header.insert(header.end(), {8, 6, 0, 0, 0});
+  appendChunk(png, "IHDR", header.data(), header.size());
+  for (std::size_t offset = 0; offset < z.size(); offset += kMaxChunkData) {
+    appendChunk(png, "IDAT", z.data() + offset, std::min(kMaxChunkData, z.size() - offset));
+  }
+  appendChunk(png, "IEND", nullptr, 0);
+  return png;
 }
 
 }  // namespace
@@ -135,21 +233,12 @@ std::vector<std::uint8_t> encodePng(const Image& image) {
                                std::to_string(image.height) + " pixels holds " +
                                std::to_string(image.pixels.size()) + " pixels");
   }
-  const std::vector<std::uint8_t> z = zlibStored(filteredScanlines(image));
-
-  std::vector<std::uint8_t> png(kSignature.begin(), kSignature.end());
-  png.reserve(z.size() + 64 + 12 * (z.size() / kMaxChunkData + 1));
-  std::vector<std::uint8_t> header;
-  appendBigEndian32(header, static_cast<std::uint32_t>(image.width));
-  appendBigEndian32(header, static_cast<std::uint32_t>(image.height));
-  // Bit depth 8, colour type 6 (RGBA), deflate, adaptive filtering, no interlace.
-  header.insert(header.end(), {8, 6, 0, 0, 0});
-  appendChunk(png, "IHDR", header.data(), header.size());
-  for (std::size_t offset = 0; offset < z.size(); offset += kMaxChunkData) {
-    appendChunk(png, "IDAT", z.data() + offset, std::min(kMaxChunkData, z.size() - offset));
+  try {
+    return assemblePng(image);
+  } catch (const std::bad_alloc&) {
+    throw OutOfMemoryError("encoding a PNG of " + std::to_string(image.width) + " x " +
+                           std::to_string(image.height) + " pixels: out of memory");
   }
-  appendChunk(png, "IEND", nullptr, 0);
-  return png;
 }
 
 void writePng(const std::string& path, const Image& image) {
