@@ -20,6 +20,7 @@ add_library(pbvr STATIC
   src/cpu/cpu_backend.cpp
   src/cpu/host_buffer.cpp
   src/cpu/cell_bounds.cpp
+  src/cpu/thread_pool.cpp
   src/cpu/tile_bins.cpp
   src/cpu/simd_dispatch.cpp
   src/cpu/simd_sampling.cpp

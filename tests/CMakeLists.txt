@@ -29,6 +29,7 @@ add_executable(pbvr_tests
   test_sampling.cpp
   test_slot_counter.cpp
   test_superimpose.cpp
+  test_thread_pool.cpp
   test_transfer_function.cpp
   test_work_skipping.cpp
   support/test_data.cpp

@@ -6,15 +6,18 @@
 // depend on which thread runs a chunk: every body here writes either disjoint
 // outputs or into per-thread state whose merge does not depend on the order.
 // parallelForWorkers passes the thread's number too, for such state.
+//
+// The threads are the process's persistent pool (thread_pool.hpp, which says
+// what happens when several host threads call at once and when a body calls
+// parallelFor itself: it runs inline).
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
-#include <exception>
-#include <mutex>
 #include <thread>
-#include <vector>
+
+#include "cpu/thread_pool.hpp"
 
 namespace pbvr::detail {
 
@@ -24,7 +27,7 @@ inline int resolveThreadCount(int requested) {
   return hardware > 0 ? static_cast<int>(hardware) : 1;
 }
 
-/// The number of threads parallelFor(threads, n, grain, ...) starts at most.
+/// The number of threads parallelFor(threads, n, grain, ...) uses at most.
 inline int workerCount(int threads, std::int64_t n, std::int64_t grain) {
   if (n <= 0) return 0;
   grain = std::max<std::int64_t>(grain, 1);
@@ -32,7 +35,9 @@ inline int workerCount(int threads, std::int64_t n, std::int64_t grain) {
 }
 
 /// body(worker, begin, end), worker in [0, workerCount(threads, n, grain)):
-/// no two chunks with the same worker number run at the same time.
+/// no two chunks with the same worker number run at the same time. If a body
+/// throws, no further chunks start and the first exception is rethrown here
+/// once every running chunk has returned.
 template <typename Body>
 void parallelForWorkers(int threads, std::int64_t n, std::int64_t grain, const Body& body) {
   const int workers = workerCount(threads, n, grain);
@@ -44,29 +49,16 @@ void parallelForWorkers(int threads, std::int64_t n, std::int64_t grain, const B
   }
   const std::int64_t chunks = (n + grain - 1) / grain;
   std::atomic<std::int64_t> nextChunk{0};
-  std::exception_ptr failure;
-  std::mutex failureMutex;
   auto work = [&](int worker) {
     try {
       for (std::int64_t chunk = nextChunk++; chunk < chunks; chunk = nextChunk++)
         body(worker, chunk * grain, std::min(n, (chunk + 1) * grain));
     } catch (...) {
-      std::lock_guard<std::mutex> lock(failureMutex);
-      if (!failure) failure = std::current_exception();
-      nextChunk = chunks;
+      nextChunk = chunks;  // the other workers stop after their current chunk
+      throw;
     }
   };
-  std::vector<std::thread> pool;
-  try {
-    pool.reserve(static_cast<std::size_t>(workers - 1));
-    for (int t = 1; t < workers; ++t) pool.emplace_back(work, t);
-  } catch (const std::exception&) {
-    // The system refused a thread: the ones started and this one finish the
-    // work (a joinable std::thread must never be destroyed: that aborts).
-  }
-  work(0);
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  runOnWorkers(workers, work);
 }
 
 template <typename Body>
