@@ -225,15 +225,17 @@ TEST(Png, PixelsAreClampedRoundedAndNanIsZero) {
   EXPECT_EQ(decodePixels(pbvr::encodePng(image), 3, 2).pixels, expected);
 }
 
+// 600 x 400: 960,400 scanline bytes, deflated in several bands that must
+// join into one stream with one Adler-32.
 TEST(Png, LargeImagesRoundTripThroughOneZlibStream) {
-  const pbvr::Image image = patternImage(300, 200);
+  const pbvr::Image image = patternImage(600, 400);
   const Bytes png = pbvr::encodePng(image);
   const Bytes z = idatStream(chunksOf(png));
   ASSERT_GE(z.size(), 6u);
   EXPECT_EQ((z[0] * 256 + z[1]) % 31, 0);
   EXPECT_EQ(z[0] & 0x0f, 8);  // deflate
   // uncompress checks the stream's Adler-32 against what it inflated.
-  EXPECT_EQ(decodePixels(png, 300, 200).pixels, expectedPixelBytes(image, patternByte));
+  EXPECT_EQ(decodePixels(png, 600, 400).pixels, expectedPixelBytes(image, patternByte));
 }
 
 // Random rows of 1, 2, 3 and 7 pixels through every filter and back.

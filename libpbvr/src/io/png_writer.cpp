@@ -1,10 +1,11 @@
-// PNG writer: 8-bit RGBA scanlines deflated by zlib, unfiltered or filtered
-// as libpng does by default (png_row_filter.hpp), whichever a sample of the
-// image says is smaller.
+// PNG writer: 8-bit RGBA scanlines deflated by zlib in bands on the CPU
+// backend's threads, unfiltered or filtered as libpng does by default
+// (png_row_filter.hpp), whichever a sample of the image says is smaller.
 #include <zlib.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cpu/parallel_for.hpp"
 #include "io/png_row_filter.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/image.hpp"
@@ -24,14 +26,18 @@ namespace pbvr {
 namespace {
 
 using detail::kPngBytesPerPixel;
+using detail::parallelFor;
+using detail::resolveThreadCount;
 
 constexpr std::array<std::uint8_t, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 constexpr std::size_t kMaxChunkData = 0x7fffffff;  // PNG chunk lengths are < 2^31
-// zlib's level 3. On a 1200x800 spx.inp frame (unfiltered) it makes 224 kB
-// where level 1 makes 234 kB and level 6, zlib's default, 186 kB at about
-// twice the time; 9 takes ten times as long. The frame renders in a few
-// hundred milliseconds on two cores, and encoding has to stay a fraction of it.
+// zlib's level 3. Deflating a 1200x800 spx.inp frame (unfiltered) on one
+// thread takes 20 ms for 234 kB at level 1, 27 ms for 224 kB at 3 and 49 ms
+// for 183 kB at 6, zlib's default; on two cores the frame renders in about
+// 30 ms, and encoding has to stay below that.
 constexpr int kDeflateLevel = 3;
+// Rows are deflated in bands of about this many bytes, one band per task.
+constexpr std::size_t kBandBytes = std::size_t{256} << 10;
 // Output grows by at least this much per deflate call.
 constexpr std::size_t kDeflateStep = std::size_t{1} << 16;
 
@@ -68,13 +74,16 @@ std::uint8_t toByte(float v) {
               std::to_string(code) + " (" + detail + ")");
 }
 
-// A zlib stream (RFC 1950) fed piece by piece; the compressed bytes collect
-// in one vector, which becomes the IDAT chunks.
+// Raw deflate (RFC 1951) of one band of scanlines, fed piece by piece, with
+// the Adler-32 of what went in. Bands deflated apart concatenate into one
+// stream: every band but the last ends with a sync flush (byte-aligned, not
+// final).
 class Deflater {
  public:
   explicit Deflater(int level) {
-    const int code = deflateInit(&stream_, level);
-    if (code != Z_OK) throwZlibError("deflateInit", code, stream_);
+    // -15: a 32 KiB window and no zlib header or trailer; the bands share one.
+    const int code = deflateInit2(&stream_, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY);
+    if (code != Z_OK) throwZlibError("deflateInit2", code, stream_);
   }
   ~Deflater() { deflateEnd(&stream_); }
   Deflater(const Deflater&) = delete;
@@ -84,6 +93,7 @@ class Deflater {
     // avail_in is 32 bits: a row of a very wide image goes in several pieces.
     while (size > 0) {
       const std::size_t piece = std::min<std::size_t>(size, std::numeric_limits<uInt>::max());
+      adler_ = adler32(adler_, data, static_cast<uInt>(piece));
       stream_.next_in = const_cast<Bytef*>(data);  // zlib's API predates const; it only reads
       stream_.avail_in = static_cast<uInt>(piece);
       while (stream_.avail_in > 0) run(Z_NO_FLUSH);
@@ -92,14 +102,25 @@ class Deflater {
     }
   }
 
-  std::vector<std::uint8_t> finish() {
+  /// Ends the band: the last one of the stream finishes it.
+  void finish(bool last) {
     stream_.next_in = Z_NULL;
     stream_.avail_in = 0;
-    while (run(Z_FINISH) != Z_STREAM_END) {
+    if (last) {
+      while (run(Z_FINISH) != Z_STREAM_END) {
+      }
+    } else {
+      // Done when a call leaves output space unused: the flush is complete.
+      do run(Z_SYNC_FLUSH);
+      while (stream_.avail_out == 0);
     }
     out_.resize(used_);
-    return std::move(out_);
   }
+
+  const std::vector<std::uint8_t>& bytes() const { return out_; }
+  /// The Adler-32 of the band's input, and its length, for adler32_combine.
+  uLong adler() const { return adler_; }
+  std::uint64_t inputBytes() const { return stream_.total_in; }
 
  private:
   int run(int flush) {
@@ -119,6 +140,7 @@ class Deflater {
   z_stream stream_{};
   std::vector<std::uint8_t> out_;
   std::size_t used_ = 0;
+  uLong adler_ = adler32(0L, Z_NULL, 0);
 };
 
 // Scanline bytes, one row at a time: filter byte, then RGBA.
@@ -169,6 +191,20 @@ class ScanlineWriter {
   std::vector<std::uint8_t> row_, prior_, line_, scratch_;
 };
 
+// Rows [begin, end) deflated as one band.
+std::unique_ptr<Deflater> deflateBand(const Image& image, int begin, int end, bool filter,
+                                      int level, bool last) {
+  ScanlineWriter writer(static_cast<std::size_t>(image.width));
+  writer.restart(image, begin);
+  auto deflater = std::make_unique<Deflater>(level);
+  for (int y = begin; y < end; ++y) {
+    const std::vector<std::uint8_t>& line = writer.line(image, y, filter);
+    deflater->add(line.data(), line.size());
+  }
+  deflater->finish(last);
+  return deflater;
+}
+
 // Whether row filters make this image smaller. The noisy particle images pbvr
 // renders compress best unfiltered (by 3-30% on spx.inp frames), smooth ones
 // (the exact reference, many averaged frames) best filtered (by 20%); the
@@ -177,35 +213,57 @@ class ScanlineWriter {
 // (an eighth of the image), is deflated both ways at level 1.
 bool filteringPays(const Image& image) {
   constexpr int kSampleBand = 8, kSampleStride = 64;
-  ScanlineWriter writer(static_cast<std::size_t>(image.width));
-  Deflater unfiltered(1), filtered(1);
-  for (int band = 0; band < image.height; band += kSampleStride) {
-    for (const bool filter : {false, true}) {
-      writer.restart(image, band);
-      for (int y = band; y < std::min(band + kSampleBand, image.height); ++y) {
-        const std::vector<std::uint8_t>& line = writer.line(image, y, filter);
-        (filter ? filtered : unfiltered).add(line.data(), line.size());
-      }
-    }
-  }
-  return filtered.finish().size() < unfiltered.finish().size();
+  const int bands = (image.height + kSampleStride - 1) / kSampleStride;
+  std::atomic<std::uint64_t> unfiltered{0}, filtered{0};
+  parallelFor(resolveThreadCount(0), 2 * std::int64_t{bands}, 1,
+              [&](std::int64_t begin, std::int64_t end) {
+                for (std::int64_t job = begin; job < end; ++job) {
+                  const int first = static_cast<int>(job / 2) * kSampleStride;
+                  const bool filter = job % 2 == 1;
+                  const std::size_t size =
+                      deflateBand(image, first, std::min(first + kSampleBand, image.height), filter,
+                                  1, true)
+                          ->bytes()
+                          .size();
+                  (filter ? filtered : unfiltered) += size;
+                }
+              });
+  return filtered < unfiltered;
 }
 
-// Each row is converted to bytes, filtered and deflated before the next, so
-// the scanlines never exist whole.
-std::vector<std::uint8_t> deflatedScanlines(const Image& image) {
+// The zlib stream (RFC 1950) of the scanlines. Bands of rows are deflated on
+// the CPU backend's threads (pigz's approach: each band starts with an empty
+// window, which costs about 1% in size), so encoding stays a fraction of the
+// frame that a few cores render. Each row is converted to bytes, filtered and
+// deflated before the next: the scanlines never exist whole.
+std::vector<std::uint8_t> zlibScanlines(const Image& image) {
   const bool filter = filteringPays(image);
-  ScanlineWriter writer(static_cast<std::size_t>(image.width));
-  Deflater deflater(kDeflateLevel);
-  for (int y = 0; y < image.height; ++y) {
-    const std::vector<std::uint8_t>& line = writer.line(image, y, filter);
-    deflater.add(line.data(), line.size());
+  const std::size_t lineBytes = kPngBytesPerPixel * static_cast<std::size_t>(image.width) + 1;
+  const int bandRows =
+      static_cast<int>(std::clamp<std::size_t>(kBandBytes / lineBytes, 1, image.height));
+  const int bands = (image.height + bandRows - 1) / bandRows;
+  std::vector<std::unique_ptr<Deflater>> deflated(static_cast<std::size_t>(bands));
+  parallelFor(resolveThreadCount(0), bands, 1, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t band = begin; band < end; ++band) {
+      const int first = static_cast<int>(band) * bandRows;
+      deflated[band] = deflateBand(image, first, std::min(first + bandRows, image.height), filter,
+                                   kDeflateLevel, band + 1 == bands);
+    }
+  });
+  // CMF 0x78: deflate with a 32 KiB window; FLG 0x5e: "fast" level, no
+  // dictionary, and CMF * 256 + FLG a multiple of 31.
+  std::vector<std::uint8_t> z = {0x78, 0x5e};
+  uLong adler = adler32(0L, Z_NULL, 0);
+  for (const std::unique_ptr<Deflater>& band : deflated) {
+    z.insert(z.end(), band->bytes().begin(), band->bytes().end());
+    adler = adler32_combine(adler, band->adler(), static_cast<z_off_t>(band->inputBytes()));
   }
-  return deflater.finish();
+  appendBigEndian32(z, static_cast<std::uint32_t>(adler));
+  return z;
 }
 
 std::vector<std::uint8_t> assemblePng(const Image& image) {
-  const std::vector<std::uint8_t> z = deflatedScanlines(image);
+  const std::vector<std::uint8_t> z = zlibScanlines(image);
   std::vector<std::uint8_t> png(kSignature.begin(), kSignature.end());
   png.reserve(z.size() + 64 + 12 * (z.size() / kMaxChunkData + 1));
   std::vector<std::uint8_t> header;
