@@ -29,18 +29,6 @@ void PrintTo(SimdIsa isa, std::ostream* out);  // names, not bytes, in failures
 
 namespace {
 
-const char* isaName(SimdIsa isa) {
-  switch (isa) {
-    case SimdIsa::kAvx512:
-      return "Avx512";
-    case SimdIsa::kAvx2:
-      return "Avx2";
-    case SimdIsa::kScalar:
-      break;
-  }
-  return "Scalar";
-}
-
 struct Mismatches {
   std::uint64_t candidates = 0, emitted = 0, inView = 0, logarithm = 0, failures = 0;
   std::uint64_t boundary = 0;  // visible channels one ulp from packRgb8's rounding boundary
@@ -283,7 +271,7 @@ void runModel(DensityMode density, ClassificationMode classification, SimdIsa is
 class CpuSimdSampler : public ::testing::TestWithParam<SimdIsa> {
  protected:
   void SetUp() override {
-    if (!cpuRunsSimdIsa(GetParam())) GTEST_SKIP() << "this CPU lacks " << isaName(GetParam());
+    if (!cpuRunsSimdIsa(GetParam())) GTEST_SKIP() << "this CPU lacks " << simdIsaName(GetParam());
   }
 };
 
@@ -306,7 +294,7 @@ TEST_P(CpuSimdSampler, PreClassificationOpacityDensityMatchesScalar) {
 INSTANTIATE_TEST_SUITE_P(CpuSimd, CpuSimdSampler,
                          ::testing::Values(SimdIsa::kAvx512, SimdIsa::kAvx2),
                          [](const ::testing::TestParamInfo<SimdIsa>& info) {
-                           return isaName(info.param);
+                           return simdIsaName(info.param);
                          });
 
 TEST(CpuSimd, ScalarHasNoBatchedSampler) {
@@ -348,7 +336,7 @@ TEST(CpuSimdDispatch, ABackendForAnIsaTheCpuLacksIsAnError) {
 }  // namespace
 
 void PrintTo(SimdIsa isa, std::ostream* out) {
-  *out << isaName(isa);
+  *out << simdIsaName(isa);
 }
 
 }  // namespace pbvr::detail

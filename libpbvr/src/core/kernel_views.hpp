@@ -55,6 +55,21 @@ struct ParticleFrame {
   DensityMode density;
 };
 
+/// The modes as core/particle_math.inl's sampleLanes reads them: from the
+/// frame at run time (FrameModes: the CUDA kernels and the scalar loop, which
+/// inline it into per-mode code anyway), or fixed at compile time
+/// (FixedModes), which folds the branches on them even where the compiler
+/// keeps sampleLanes a call of its own.
+struct FrameModes {
+  ClassificationMode classification;
+  DensityMode density;
+};
+template <ClassificationMode Classification, DensityMode Density>
+struct FixedModes {
+  static constexpr ClassificationMode classification = Classification;
+  static constexpr DensityMode density = Density;
+};
+
 /// What a random number is drawn for: part of Philox's counter.
 enum class RandomPurpose : std::uint32_t {
   Budget = 1,    // a cell's Poisson candidate count

@@ -175,7 +175,8 @@ PBVR_HD inline ParticleResult sampleParticle(const CellData& cell, const Particl
                                              std::uint64_t cellId, std::uint64_t index) {
   const SampledLanes<float> s =
       sampleLanes<float>(CellCorners{cell, cellId}, static_cast<std::uint32_t>(index),
-                         static_cast<std::uint32_t>(index >> 32), true, frame);
+                         static_cast<std::uint32_t>(index >> 32), true, frame,
+                         FrameModes{frame.classification, frame.density});
   ParticleResult result{s.emitted, false, 0, kEmptyKey, 0, 0};
   if (!s.inView) return result;
   result.inView = true;

@@ -9,7 +9,9 @@
 #include "core/lanes.hpp"
 #include "pbvr/render_settings.hpp"
 
+#define PBVR_LANES_INLINE PBVR_HD inline
 namespace pbvr::detail {
 namespace lane_math = ::pbvr::detail;
 #include "core/particle_math.inl"
 }  // namespace pbvr::detail
+#undef PBVR_LANES_INLINE

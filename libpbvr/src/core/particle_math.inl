@@ -17,7 +17,9 @@
 // the SIMD lane headers), declared before it, and `lane_math`, an alias of
 // the namespace it is included into: calls whose arguments include those
 // types name it, since argument-dependent lookup would find the scalar
-// lane's templates of pbvr::detail beside the SIMD ones.
+// lane's templates of pbvr::detail beside the SIMD ones; and
+// PBVR_LANES_INLINE, how sampleLanes is declared (the SIMD samplers force it
+// inline, so that their lanes stay in registers).
 
 // --- random numbers (the counter-based design: docs/architecture.md) ---
 
@@ -220,11 +222,13 @@ PBVR_HD inline F weighCorners(const BarycentricLanes<F>& w, const Cells& cells, 
 /// outside `valid` emit nothing. `cells` gives each lane its cell:
 /// corner(value, k), paperBound() (the cell's bound as a float), cellIdLow()
 /// and cellIdHigh(); keepCandidates(cells, ...) is found beside its type.
-template <typename F, typename Cells>
-PBVR_HD inline SampledLanes<F> sampleLanes(const Cells& cells, typename LaneTypes<F>::Uint indexLow,
-                                           typename LaneTypes<F>::Uint indexHigh,
-                                           typename LaneTypes<F>::Mask valid,
-                                           const ParticleFrame& frame) {
+/// `modes`: FrameModes or FixedModes (core/kernel_views.hpp).
+template <typename F, typename Cells, typename Modes>
+PBVR_LANES_INLINE SampledLanes<F> sampleLanes(const Cells& cells,
+                                              typename LaneTypes<F>::Uint indexLow,
+                                              typename LaneTypes<F>::Uint indexHigh,
+                                              typename LaneTypes<F>::Mask valid,
+                                              const ParticleFrame& frame, Modes modes) {
   using Uint = typename LaneTypes<F>::Uint;
   // Counter (cell, index low, index high, purpose ^ cell high), key the seed.
   Uint r[4] = {cells.cellIdLow(), indexLow, indexHigh,
@@ -236,7 +240,7 @@ PBVR_HD inline SampledLanes<F> sampleLanes(const Cells& cells, typename LaneType
 
   SampledLanes<F> out{};
   F alpha;
-  if (frame.classification == kPre) {
+  if (modes.classification == kPre) {
     alpha = weighCorners(w, cells, kCornerAlpha);
     out.payload =
         packRgb8Lanes(weighCorners(w, cells, kCornerRed), weighCorners(w, cells, kCornerGreen),
@@ -252,7 +256,7 @@ PBVR_HD inline SampledLanes<F> sampleLanes(const Cells& cells, typename LaneType
   const F py = weighCorners(w, cells, kCornerY);
   const F pz = weighCorners(w, cells, kCornerZ);
   ProjectedLanes<F> p;
-  if (frame.density == kOpacityDensity) {
+  if (modes.density == kOpacityDensity) {
     p = lane_math::projectLanes(frame.projection, px, py, pz);
     out.emitted = maskAnd(p.inView, valid);
     out.inView = out.emitted;

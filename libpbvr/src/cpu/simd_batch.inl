@@ -56,16 +56,13 @@ void storeKeys(const SampledLanes<F>& s, const ProjectionView& v, int first, Lan
   storeRowMajor(out.subpixel + first, s.row, v.widthSub, s.column);
 }
 
-/// The modes constant, so that sampleLanes' branches on them fold away:
-/// samples with the ISA's sampleWithModes. Classification: kPost (also
-/// pixel-classification's sampler) or kPre.
+/// The modes fixed at compile time (FixedModes), so that sampleLanes'
+/// branches on them fold away: the ISA's sampleWithModes. Classification:
+/// kPost (also pixel-classification's sampler) or kPre.
 template <ClassificationMode Classification, DensityMode Density>
-void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes, const ParticleFrame& anyMode,
+void sampleBatch(const CellSlots& cells, const CandidateLanes& lanes, const ParticleFrame& frame,
                  LaneResults& out) {
-  ParticleFrame frame = anyMode;
-  frame.classification = Classification;
-  frame.density = Density;
-  sampleWithModes(cells, lanes, frame, out);
+  sampleWithModes<Classification, Density>(cells, lanes, frame, out);
 }
 
 /// This ISA's sampler of a mode; pixel-classification samples as post does.

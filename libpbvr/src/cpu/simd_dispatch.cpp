@@ -2,10 +2,7 @@
 // CPU runs, and that ISA's sampler for a mode. Kept apart from the samplers,
 // which each hold the code of one ISA.
 #include "cpu/simd_sampling.hpp"
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#define PBVR_SIMD_X86 1
-#endif
+#include "cpu/simd_x86.hpp"
 
 namespace pbvr::detail {
 

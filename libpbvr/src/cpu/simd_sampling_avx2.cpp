@@ -8,16 +8,7 @@
 // round differently from the scalar lane.
 #include "cpu/simd_sampling.hpp"
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define PBVR_SIMD_X86 1
-#include <immintrin.h>
-// GCC 12 warns inside its own intrinsics, whose _mm256_undefined_* are
-// deliberately uninitialised (GCC bug 105593, fixed in GCC 13).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
-#endif
+#include "cpu/simd_x86.hpp"
 
 #if defined(PBVR_SIMD_X86)
 #pragma GCC push_options
@@ -27,12 +18,13 @@ namespace lane_math = ::pbvr::detail::avx2;
 
 // The order matters, and is not sorted: the lane types,
 #include "cpu/lanes_avx2.inl"
+#define PBVR_LANES_INLINE inline __attribute__((always_inline))
 // the math over these lanes:
 #include "core/particle_math.inl"
-__attribute__((always_inline)) inline void sampleWithModes(const CellSlots& cells,
-                                                           const CandidateLanes& lanes,
-                                                           const ParticleFrame& frame,
-                                                           LaneResults& out);
+#undef PBVR_LANES_INLINE
+template <ClassificationMode Classification, DensityMode Density>
+void sampleWithModes(const CellSlots& cells, const CandidateLanes& lanes,
+                     const ParticleFrame& frame, LaneResults& out);
 // then what both ISAs do around the math (it calls sampleWithModes, below).
 #include "cpu/simd_batch.inl"
 
@@ -109,6 +101,7 @@ struct HalfMasks {
 };
 
 /// Lanes [first, first + 8) of the batch; first is 0 or 8.
+template <typename Modes>
 HalfMasks sampleHalf(const CellSlots& cells, const CandidateLanes& lanes,
                      const ParticleFrame& frame, int first, LaneResults& out) {
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -123,9 +116,9 @@ HalfMasks sampleHalf(const CellSlots& cells, const CandidateLanes& lanes,
       _mm256_maskload_epi64(index, _mm256_cvtepi32_epi64(quarter(validLanes, 0)));
   const __m256i index4 =
       _mm256_maskload_epi64(index + 4, _mm256_cvtepi32_epi64(quarter(validLanes, 1)));
-  const SampledLanes<F8> s = lane_math::sampleLanes<F8>(slotCells, U8{words(index0, index4, false)},
-                                                        U8{words(index0, index4, true)},
-                                                        M8{_mm256_castsi256_ps(validLanes)}, frame);
+  const SampledLanes<F8> s = lane_math::sampleLanes<F8>(
+      slotCells, U8{words(index0, index4, false)}, U8{words(index0, index4, true)},
+      M8{_mm256_castsi256_ps(validLanes)}, frame, Modes{});
   const HalfMasks masks{laneBits(s.emitted), laneBits(s.inView)};
   if (masks.inView != 0) storeKeys(s, frame.projection, first, out);
   return masks;
@@ -133,13 +126,13 @@ HalfMasks sampleHalf(const CellSlots& cells, const CandidateLanes& lanes,
 
 }  // namespace
 
-__attribute__((always_inline)) inline void sampleWithModes(const CellSlots& cells,
-                                                           const CandidateLanes& lanes,
-                                                           const ParticleFrame& frame,
-                                                           LaneResults& out) {
-  HalfMasks masks = sampleHalf(cells, lanes, frame, 0, out);
+template <ClassificationMode Classification, DensityMode Density>
+void sampleWithModes(const CellSlots& cells, const CandidateLanes& lanes,
+                     const ParticleFrame& frame, LaneResults& out) {
+  using Modes = FixedModes<Classification, Density>;
+  HalfMasks masks = sampleHalf<Modes>(cells, lanes, frame, 0, out);
   if (lanes.count > kHalfLanes) {
-    const HalfMasks upper = sampleHalf(cells, lanes, frame, kHalfLanes, out);
+    const HalfMasks upper = sampleHalf<Modes>(cells, lanes, frame, kHalfLanes, out);
     masks.emitted |= upper.emitted << kHalfLanes;
     masks.inView |= upper.inView << kHalfLanes;
   }

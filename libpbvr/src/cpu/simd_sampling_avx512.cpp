@@ -6,16 +6,7 @@
 // (libpbvr/CMakeLists.txt): a fused multiply-add would round differently from the scalar lane.
 #include "cpu/simd_sampling.hpp"
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define PBVR_SIMD_X86 1
-#include <immintrin.h>
-// GCC 12 warns inside its own intrinsics, whose _mm512_undefined_* are
-// deliberately uninitialised (GCC bug 105593, fixed in GCC 13).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
-#endif
+#include "cpu/simd_x86.hpp"
 
 #if defined(PBVR_SIMD_X86)
 #pragma GCC push_options
@@ -25,12 +16,13 @@ namespace lane_math = ::pbvr::detail::avx512;
 
 // The order matters, and is not sorted: the lane types,
 #include "cpu/lanes_avx512.inl"
+#define PBVR_LANES_INLINE inline __attribute__((always_inline))
 // the math over these lanes:
 #include "core/particle_math.inl"
-__attribute__((always_inline)) inline void sampleWithModes(const CellSlots& cells,
-                                                           const CandidateLanes& lanes,
-                                                           const ParticleFrame& frame,
-                                                           LaneResults& out);
+#undef PBVR_LANES_INLINE
+template <ClassificationMode Classification, DensityMode Density>
+void sampleWithModes(const CellSlots& cells, const CandidateLanes& lanes,
+                     const ParticleFrame& frame, LaneResults& out);
 // then what both ISAs do around the math (it calls sampleWithModes, below).
 #include "cpu/simd_batch.inl"
 
@@ -86,15 +78,14 @@ M16 keepCandidates(const SlotCells& cells, const ProjectionView& v, F16 alpha, F
 
 }  // namespace
 
-__attribute__((always_inline)) inline void sampleWithModes(const CellSlots& cells,
-                                                           const CandidateLanes& lanes,
-                                                           const ParticleFrame& frame,
-                                                           LaneResults& out) {
+template <ClassificationMode Classification, DensityMode Density>
+void sampleWithModes(const CellSlots& cells, const CandidateLanes& lanes,
+                     const ParticleFrame& frame, LaneResults& out) {
   const __mmask16 valid = static_cast<__mmask16>((1u << lanes.count) - 1u);
   const SlotCells slotCells{cells, _mm512_maskz_loadu_epi32(valid, lanes.slot)};
-  const SampledLanes<F16> s =
-      lane_math::sampleLanes<F16>(slotCells, U16{words(lanes.index, valid, false)},
-                                  U16{words(lanes.index, valid, true)}, M16{valid}, frame);
+  const SampledLanes<F16> s = lane_math::sampleLanes<F16>(
+      slotCells, U16{words(lanes.index, valid, false)}, U16{words(lanes.index, valid, true)},
+      M16{valid}, frame, FixedModes<Classification, Density>{});
   out.emitted = laneBits(s.emitted);
   out.inView = laneBits(s.inView);
   if (out.inView != 0) storeKeys(s, frame.projection, 0, out);
