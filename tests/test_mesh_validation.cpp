@@ -1,6 +1,7 @@
 // Mesh views and validation: clear errors naming the first offending item,
 // degenerate cells skipped and counted, negative orientation accepted.
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <cmath>
 #include <limits>
@@ -117,15 +118,15 @@ TEST(MeshValidation, AcceptsEveryLayoutAndType) {
   view.fields.push_back({"s", ArrayView::of(s.data(), 5)});
   const Scene separate(view, "s");
   const Scene interleaved(reference.view(), "s");
-  EXPECT_EQ(separate.px(), interleaved.px());
-  EXPECT_EQ(separate.tets(), interleaved.tets());
+  EXPECT_TRUE(std::ranges::equal(separate.px(), interleaved.px()));
+  EXPECT_TRUE(std::ranges::equal(separate.tets(), interleaved.tets()));
   EXPECT_NEAR(separate.totalVolume(), interleaved.totalVolume(), 1e-7);
 
   // A strided field: every other value of a larger array.
   std::vector<double> strided;
   for (double v : reference.fields[0].values) strided.insert(strided.end(), {v, -99.0});
   view.fields[0].values = ArrayView::of(strided.data(), 5, 2 * sizeof(double));
-  EXPECT_EQ(Scene(view, "s").scalar(), interleaved.scalar());
+  EXPECT_TRUE(std::ranges::equal(Scene(view, "s").scalar(), interleaved.scalar()));
 }
 
 TEST(MeshValidation, SceneRejectsAllDegenerateMeshes) {

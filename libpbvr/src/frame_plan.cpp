@@ -56,6 +56,8 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
                         const RenderSettings& settings) {
   settings.validate();
   camera.validate();
+  if (scene.scalar().empty())
+    throw InvalidArgumentError("the scene has no field to render (a mesh without fields)");
   const float tfMin = tf.rangeMin(), tfMax = tf.rangeMax();
   if (!(std::isfinite(tfMin) && std::isfinite(tfMax) && tfMin < tfMax))
     throw InvalidArgumentError("transfer function range must be finite with min < max");

@@ -120,6 +120,14 @@ bool fitsFloat(double value) {
 
 }  // namespace
 
+void checkField(const FieldView& field, std::int64_t points) {
+  checkArray(field.values, "field '" + field.name + "'", points);
+  for (std::int64_t p = 0; p < points; ++p)
+    if (!fitsFloat(field.values.at(p)))
+      throw InvalidMeshError("field '" + field.name + "' is not finite in float at " +
+                             pointName(p) + " (" + std::to_string(field.values.at(p)) + ")");
+}
+
 MeshCheck analyzeMesh(const TetMeshView& mesh, std::string_view fieldName,
                       std::vector<double>* volumes) {
   const std::int64_t points = mesh.points.count();
@@ -149,11 +157,7 @@ MeshCheck analyzeMesh(const TetMeshView& mesh, std::string_view fieldName,
       throw InvalidMeshError("no field '" + std::string(fieldName) +
                              "' in the mesh (fields: " + (names.empty() ? "none" : names) + ")");
     }
-    checkArray(field->values, "field '" + field->name + "'", points);
-    for (std::int64_t p = 0; p < points; ++p)
-      if (!fitsFloat(field->values.at(p)))
-        throw InvalidMeshError("field '" + field->name + "' is not finite in float at " +
-                               pointName(p) + " (" + std::to_string(field->values.at(p)) + ")");
+    checkField(*field, points);
   }
 
   MeshCheck check;

@@ -10,6 +10,9 @@ namespace pbvr::detail {
 
 /// validateMesh; when `volumes` is not null it receives |V| per cell in double
 /// (0 for degenerate cells).
+/// The checks validateMesh makes of one field of a mesh of `points` points.
+void checkField(const FieldView& field, std::int64_t points);
+
 MeshCheck analyzeMesh(const TetMeshView& mesh, std::string_view fieldName,
                       std::vector<double>* volumes);
 

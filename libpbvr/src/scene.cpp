@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -12,66 +13,123 @@
 
 namespace pbvr {
 namespace {
+
 std::atomic<std::uint64_t> nextSceneId{1};
+
+// Float32, packed and aligned: what the backends read.
+bool readableInPlace(const ArrayView& array) {
+  return array.type == ValueType::Float32 &&
+         (array.strideBytes == 0 || array.strideBytes == sizeof(float)) &&
+         reinterpret_cast<std::uintptr_t>(array.data) % alignof(float) == 0;
 }
 
-Scene::Scene(const TetMeshView& mesh, std::string_view fieldName) {
+// `array` as float: in place (Borrow and readable) or converted into `own`.
+// Returns the bytes written.
+std::int64_t floats(const ArrayView& array, SceneArrays arrays, std::span<const float>& values,
+                    std::vector<float>& own) {
+  const auto count = static_cast<std::size_t>(array.count);
+  if (arrays == SceneArrays::Borrow && readableInPlace(array)) {
+    values = {static_cast<const float*>(array.data), count};
+    return 0;
+  }
+  own.resize(count);
+  for (std::size_t i = 0; i < count; ++i)
+    own[i] = static_cast<float>(array.at(static_cast<std::int64_t>(i)));
+  values = own;
+  return static_cast<std::int64_t>(count * sizeof(float));
+}
+
+}  // namespace
+
+Scene::Scene(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays) {
   if (fieldName.empty()) {
     if (mesh.fields.empty()) throw InvalidMeshError("the mesh has no fields to render");
     fieldName = mesh.fields.front().name;
   }
-  fieldName_ = std::string(fieldName);
+  takeMesh(mesh, fieldName, arrays);
+  takeField(*mesh.findField(fieldName), arrays);
+}
+
+Scene::Scene(const PointsView& points, const TetsView& tets, SceneArrays arrays) {
+  takeMesh(TetMeshView{points, tets, {}}, {}, arrays);
+  field_ = std::make_shared<Field>();
+  id_ = nextSceneId.fetch_add(1);
+}
+
+void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays) {
   const std::int64_t points = mesh.points.count();
   if (points > std::numeric_limits<std::int32_t>::max() ||
       mesh.tets.cellCount > std::numeric_limits<std::int32_t>::max())
-    throw InvalidArgumentError("meshes with more than 2^31 - 1 points or cells are not supported");
+    throw InvalidArgumentError(
+        "meshes with more than 2^31 - 1 points or cells are not supported (the kernels index "
+        "points with int32)");
   // About 4 floats per point, 4 indices and a volume per cell, and the
   // analysis's scratch: the size the message quotes.
   const std::int64_t bytes = points * 16 + mesh.tets.cellCount * 24;
+  auto built = std::make_shared<Mesh>();
   detail::convertAllocationFailure(
       "the scene's copy of the mesh (" + std::to_string(points) + " points, " +
           std::to_string(mesh.tets.cellCount) + " cells, about " + std::to_string(bytes >> 20) +
           " MiB)",
       [&] {
-        check_ = detail::analyzeMesh(mesh, fieldName_, &cellVolume_);
-
-        px_.resize(static_cast<std::size_t>(points));
-        py_.resize(px_.size());
-        pz_.resize(px_.size());
-        scalar_.resize(px_.size());
-        const FieldView& field = *mesh.findField(fieldName_);
+        built->check = detail::analyzeMesh(mesh, fieldName, &built->cellVolume);
+        built->pointCount = points;
+        bytesConverted_ += floats(mesh.points.x, arrays, built->px, built->ownX);
+        bytesConverted_ += floats(mesh.points.y, arrays, built->py, built->ownY);
+        bytesConverted_ += floats(mesh.points.z, arrays, built->pz, built->ownZ);
         double lo[3] = {std::numeric_limits<double>::infinity(),
                         std::numeric_limits<double>::infinity(),
                         std::numeric_limits<double>::infinity()};
         double hi[3] = {-lo[0], -lo[1], -lo[2]};
-        float smin = std::numeric_limits<float>::infinity(), smax = -smin;
         for (std::int64_t p = 0; p < points; ++p) {
           const double c[3] = {mesh.points.x.at(p), mesh.points.y.at(p), mesh.points.z.at(p)};
           for (int k = 0; k < 3; ++k) {
             lo[k] = std::min(lo[k], c[k]);
             hi[k] = std::max(hi[k], c[k]);
           }
-          const auto i = static_cast<std::size_t>(p);
-          px_[i] = static_cast<float>(c[0]);
-          py_[i] = static_cast<float>(c[1]);
-          pz_[i] = static_cast<float>(c[2]);
-          scalar_[i] = static_cast<float>(field.values.at(p));
-          smin = std::min(smin, scalar_[i]);
-          smax = std::max(smax, scalar_[i]);
         }
-        bounds_ = {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
-        scalarMin_ = smin;
-        scalarMax_ = smax;
+        built->bounds = {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
 
         const std::int64_t cells = mesh.tets.cellCount;
-        tets_.resize(static_cast<std::size_t>(4 * cells));
-        for (std::int64_t c = 0; c < cells; ++c)
-          for (int corner = 0; corner < 4; ++corner)
-            tets_[static_cast<std::size_t>(4 * c + corner)] =
-                static_cast<std::int32_t>(mesh.tets.index(c, corner));
+        if (arrays == SceneArrays::Borrow && mesh.tets.type == ValueType::Int32) {
+          built->tets = {static_cast<const std::int32_t*>(mesh.tets.data),
+                         static_cast<std::size_t>(4 * cells)};
+        } else {
+          built->ownTets.resize(static_cast<std::size_t>(4 * cells));
+          for (std::int64_t c = 0; c < cells; ++c)
+            for (int corner = 0; corner < 4; ++corner)
+              built->ownTets[static_cast<std::size_t>(4 * c + corner)] =
+                  static_cast<std::int32_t>(mesh.tets.index(c, corner));
+          built->tets = built->ownTets;
+          bytesConverted_ += 16 * cells;
+        }
+        for (double v : built->cellVolume) built->totalVolume += v;
       });
-  for (double v : cellVolume_) totalVolume_ += v;
-  if (!(totalVolume_ > 0.0)) throw InvalidMeshError("every cell of the mesh is degenerate");
+  if (!(built->totalVolume > 0.0)) throw InvalidMeshError("every cell of the mesh is degenerate");
+  built->id = nextSceneId.fetch_add(1);
+  mesh_ = std::move(built);
+}
+
+Scene::Scene(const Scene& mesh, const FieldView& field, SceneArrays arrays) : mesh_(mesh.mesh_) {
+  detail::checkField(field, mesh_->pointCount);
+  takeField(field, arrays);
+}
+
+void Scene::takeField(const FieldView& field, SceneArrays arrays) {
+  auto built = std::make_shared<Field>();
+  built->name = field.name;
+  detail::convertAllocationFailure(
+      "the scene's copy of field '" + field.name + "' (" + std::to_string(field.values.count) +
+          " values)",
+      [&] { bytesConverted_ += floats(field.values, arrays, built->values, built->own); });
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (float v : built->values) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  built->min = lo;
+  built->max = hi;
+  field_ = std::move(built);
   id_ = nextSceneId.fetch_add(1);
 }
 

@@ -32,6 +32,9 @@ std::string statsJson(const FrameStats& stats) {
   json["particles_culled"] = stats.particlesCulled;
   json["particles_emitted"] = stats.particlesEmitted;
   json["particles_projected"] = stats.particlesProjected;
+  json["bytes_uploaded"] = stats.bytesUploaded;
+  json["bytes_downloaded"] = stats.bytesDownloaded;
+  json["bytes_converted"] = stats.bytesConverted;
   nlohmann::ordered_json& ms = json["ms"] = nlohmann::ordered_json::object();
   for (const auto& [stage, milliseconds] : stats.stageMs) ms[stage] = number(milliseconds);
   json["total_ms"] = number(stats.totalMs);

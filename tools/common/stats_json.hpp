@@ -3,7 +3,8 @@
 // One object, keys in this order and with these names (scripts read them):
 // backend, device, cells, cells_skipped, density, expected_candidates,
 // density_scale, budget_capped, budget_reused, particles_generated,
-// particles_culled, particles_emitted, particles_projected, ms (stage name ->
+// particles_culled, particles_emitted, particles_projected, bytes_uploaded,
+// bytes_downloaded, bytes_converted, ms (stage name ->
 // milliseconds, in pipeline order) and total_ms. JSON has no NaN or infinity:
 // those become null.
 #pragma once

@@ -1,13 +1,30 @@
 // pbvr: a validated mesh and field, ready to render.
 //
-// Building a Scene validates the view (see validateMesh), converts coordinates
-// and the chosen field to float, computes cell volumes in double and the
-// bounding box. It copies: the view's arrays may be released afterwards.
+// Building a Scene validates the view (see validateMesh), computes cell
+// volumes in double and the bounding box, and gives the backends float
+// coordinates, int32 indices and a float field:
+//
+// * SceneArrays::Copy (the default) converts every array into the Scene's own
+//   memory: the view's arrays may be released afterwards.
+// * SceneArrays::Borrow reads the arrays the backends can read as they are
+//   (float32 with packed stride for x, y, z and the field; int32 tets) in
+//   place, and converts only the others. Borrowed arrays must stay valid and
+//   unchanged while the Scene (or a Scene made from it) is in use; a solver
+//   that writes new values makes a new Scene for them (an update, below).
+//
+// bytesConverted() counts what was converted, so an in-situ caller can check
+// that its layout was read in place (0 bytes).
+//
+// A field update, Scene(scene, field), shares the mesh's arrays, volumes and
+// bounds with `scene` (same meshId(), new id()): backends keep what depends on
+// the mesh and recompute only what depends on the field.
+//
 // A Scene is immutable and may be shared by renderers and threads.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,45 +34,83 @@
 
 namespace pbvr {
 
+enum class SceneArrays { Copy, Borrow };
+
 class Scene {
  public:
   /// `fieldName` empty: the mesh's first field. Throws InvalidMeshError (see
   /// validateMesh; also for a mesh without fields or whose cells are all
   /// degenerate) and InvalidArgumentError when the mesh has more than
-  /// 2^31 - 1 points or cells.
-  Scene(const TetMeshView& mesh, std::string_view fieldName);
+  /// 2^31 - 1 points or cells (the kernels index points with int32, which
+  /// keeps a tet at 16 bytes).
+  Scene(const TetMeshView& mesh, std::string_view fieldName,
+        SceneArrays arrays = SceneArrays::Copy);
 
-  std::int64_t cellCount() const { return static_cast<std::int64_t>(cellVolume_.size()); }
-  std::int64_t pointCount() const { return static_cast<std::int64_t>(scalar_.size()); }
-  const MeshCheck& check() const { return check_; }
-  const std::string& fieldName() const { return fieldName_; }
+  /// A mesh without a field, to which Scene(scene, field) adds fields (the
+  /// in-situ context's): validated as validateMesh does. A Renderer refuses
+  /// to render it.
+  Scene(const PointsView& points, const TetsView& tets, SceneArrays arrays = SceneArrays::Copy);
+
+  /// A field update: `mesh`'s points, tets, volumes and bounds with the field
+  /// `field` (one value per point, validated as validateMesh does). Throws
+  /// InvalidMeshError for a bad field; `mesh` is unchanged either way.
+  Scene(const Scene& mesh, const FieldView& field, SceneArrays arrays = SceneArrays::Copy);
+
+  std::int64_t cellCount() const { return static_cast<std::int64_t>(mesh_->cellVolume.size()); }
+  std::int64_t pointCount() const { return mesh_->pointCount; }
+  const MeshCheck& check() const { return mesh_->check; }
+  const std::string& fieldName() const { return field_->name; }
   /// Minimum and maximum of the field over all points.
-  float scalarMin() const { return scalarMin_; }
-  float scalarMax() const { return scalarMax_; }
-  const Bounds& bounds() const { return bounds_; }
+  float scalarMin() const { return field_->min; }
+  float scalarMax() const { return field_->max; }
+  const Bounds& bounds() const { return mesh_->bounds; }
   /// Sum of |V| over non-degenerate cells (V_grid of the seed's Eq. 1).
-  double totalVolume() const { return totalVolume_; }
+  double totalVolume() const { return mesh_->totalVolume; }
   /// A number unique to this Scene object, so backends can cache uploads.
   std::uint64_t id() const { return id_; }
+  /// Shared by a Scene and its field updates: backends keep mesh data per meshId.
+  std::uint64_t meshId() const { return mesh_->id; }
+  /// Bytes this Scene wrote converting the view's arrays into its own (the
+  /// mesh's share is counted by the Scene that built the mesh, not by updates).
+  std::int64_t bytesConverted() const { return bytesConverted_; }
 
-  // Flat arrays the backends consume.
-  const std::vector<float>& px() const { return px_; }
-  const std::vector<float>& py() const { return py_; }
-  const std::vector<float>& pz() const { return pz_; }
-  const std::vector<std::int32_t>& tets() const { return tets_; }  // 4 per cell
-  const std::vector<float>& scalar() const { return scalar_; }
+  // Flat arrays the backends consume (host memory).
+  std::span<const float> px() const { return mesh_->px; }
+  std::span<const float> py() const { return mesh_->py; }
+  std::span<const float> pz() const { return mesh_->pz; }
+  std::span<const std::int32_t> tets() const { return mesh_->tets; }  // 4 per cell
+  std::span<const float> scalar() const { return field_->values; }
   /// |V| of each cell in double; 0 for degenerate cells.
-  const std::vector<double>& cellVolume() const { return cellVolume_; }
+  const std::vector<double>& cellVolume() const { return mesh_->cellVolume; }
 
  private:
-  std::string fieldName_;
-  MeshCheck check_;
-  std::vector<float> px_, py_, pz_, scalar_;
-  std::vector<std::int32_t> tets_;
-  std::vector<double> cellVolume_;
-  double totalVolume_ = 0.0;
-  float scalarMin_ = 0.0f, scalarMax_ = 0.0f;
-  Bounds bounds_;
+  struct Mesh {
+    std::int64_t pointCount = 0;
+    std::span<const float> px, py, pz;
+    std::span<const std::int32_t> tets;
+    std::vector<float> ownX, ownY, ownZ;  // where px.. point, unless borrowed
+    std::vector<std::int32_t> ownTets;
+    std::vector<double> cellVolume;
+    double totalVolume = 0.0;
+    MeshCheck check;
+    Bounds bounds;
+    std::uint64_t id = 0;
+  };
+
+  struct Field {
+    std::string name;
+    std::span<const float> values;
+    std::vector<float> own;  // where values point, unless borrowed
+    float min = 0.0f, max = 0.0f;
+  };
+
+  void takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays);
+  void takeField(const FieldView& field, SceneArrays arrays);
+  // Both shared, so that copies of a Scene (and updates) keep borrowed and
+  // owned arrays alike valid.
+  std::shared_ptr<const Mesh> mesh_;
+  std::shared_ptr<const Field> field_;
+  std::int64_t bytesConverted_ = 0;
   std::uint64_t id_ = 0;
 };
 

@@ -31,6 +31,17 @@ struct FrameStats {
   std::uint64_t particlesCulled = 0;
   std::uint64_t particlesEmitted = 0;    // kept by the opacity test
   std::uint64_t particlesProjected = 0;  // emitted and inside the view
+  /// Bytes the frame copied from host to device memory: the CUDA backend's
+  /// uploads of a new scene (only the field after a field update of a mesh
+  /// it holds) and of a changed TF. 0 on the CPU.
+  std::uint64_t bytesUploaded = 0;
+  /// Bytes copied from device to host memory: the image, unless it stays on
+  /// the device (ImageMemory::Device). 0 on the CPU.
+  std::uint64_t bytesDownloaded = 0;
+  /// Bytes of the caller's arrays converted into pbvr's own since the frame
+  /// before (layouts the kernels cannot read in place; Scene::bytesConverted).
+  /// Set by the in-situ context; Renderer::render leaves it 0.
+  std::uint64_t bytesConverted = 0;
   /// Milliseconds per stage, in pipeline order (stage names are backend specific).
   std::vector<std::pair<std::string, double>> stageMs;
   double totalMs = 0.0;

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,7 @@ class CudaBackend final : public Backend {
   /// once, after the download.
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
     frame.stats.device = properties_.name;
+    bytesUploaded_ = 0;
     const bool upload = scene.id() != uploadedScene_;
     reserveAll(scene, plan, upload);
     StageTimer stages(plan.stageTimes, events_, stream_.get());
@@ -106,6 +108,8 @@ class CudaBackend final : public Backend {
     if (plan.imageOnHost && plan.stageTimes)
       frame.stats.stageMs.emplace_back("host_copy", hostCopyMs);  // pinned -> image
     reportTotals(plan, held, frame.stats);
+    frame.stats.bytesUploaded = bytesUploaded_;
+    frame.stats.bytesDownloaded = plan.imageOnHost ? pixelCount(plan) * sizeof(Rgba) : 0;
   }
 
  private:
@@ -225,17 +229,22 @@ class CudaBackend final : public Backend {
   // --- The frame's stages, in the order render enqueues them ---
 
   /// The scene's arrays, and its points packed for the cells' loads. The
-  /// budget held was the old scene's.
+  /// budget held was the old scene's. A field update of the mesh already
+  /// here (same meshId) uploads only the field.
   void uploadScene(const Scene& scene) {
     const std::int64_t points = scene.pointCount();
     cache_.invalidate();
     uploadedScene_ = 0;
-    copyToDevice(px_, scene.px());
-    copyToDevice(py_, scene.py());
-    copyToDevice(pz_, scene.pz());
+    if (scene.meshId() != uploadedMesh_) {
+      uploadedMesh_ = 0;
+      copyToDevice(px_, scene.px());
+      copyToDevice(py_, scene.py());
+      copyToDevice(pz_, scene.pz());
+      copyToDevice(tets_, scene.tets());
+      copyToDevice(volume_, std::span<const double>(scene.cellVolume()));
+      uploadedMesh_ = scene.meshId();
+    }
     copyToDevice(scalar_, scene.scalar());
-    copyToDevice(tets_, scene.tets());
-    copyToDevice(volume_, scene.cellVolume());
     packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(
         px_.data(), py_.data(), pz_.data(), scalar_.data(), points, packed_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -247,7 +256,7 @@ class CudaBackend final : public Backend {
   TfView uploadTf(const FramePlan& plan) {
     if (*plan.tfTable != uploadedTf_) {
       uploadedTf_.clear();
-      copyToDevice(tf_, *plan.tfTable);
+      copyToDevice(tf_, std::span<const Rgba>(*plan.tfTable));
       uploadedTf_ = *plan.tfTable;
     }
     return plan.tfView(tf_.data());
@@ -496,16 +505,19 @@ class CudaBackend final : public Backend {
   unsigned long long* countWordsInUse() { return totals_.data() + countWords(countPair_); }
 
   template <typename T>
-  void copyToDevice(DeviceBuffer<T>& buffer, const std::vector<T>& values) {
+  void copyToDevice(DeviceBuffer<T>& buffer, std::span<const T> values) {
     buffer.reserve(values.size());
     PBVR_CUDA_CHECK(cudaMemcpyAsync(buffer.data(), values.data(), values.size() * sizeof(T),
                                     cudaMemcpyHostToDevice, stream_.get()));
+    bytesUploaded_ += values.size() * sizeof(T);
   }
 
   int device_ = 0;
   cudaDeviceProp properties_{};
   int generateBlocks_[3][2] = {};  // per mode: as many as are resident at once
   std::uint64_t uploadedScene_ = 0;
+  std::uint64_t uploadedMesh_ = 0;   // the meshId whose arrays px_ .. volume_ hold
+  std::uint64_t bytesUploaded_ = 0;  // by the frame in progress
   DeviceBuffer<float> px_, py_, pz_, scalar_;
   DeviceBuffer<std::int32_t> tets_;
   DeviceBuffer<double> volume_, cellBound_;
@@ -549,6 +561,18 @@ int cudaDeviceCount() {
     return 0;
   }
   return count;
+}
+
+PointerMemory pointerMemory(const void* pointer) {
+  if (pointer == nullptr || cudaDeviceCount() <= 0) return PointerMemory::Host;
+  cudaPointerAttributes attributes{};
+  if (cudaPointerGetAttributes(&attributes, pointer) != cudaSuccess) {
+    cudaGetLastError();  // memory CUDA does not know: host
+    return PointerMemory::Host;
+  }
+  return attributes.type == cudaMemoryTypeDevice || attributes.type == cudaMemoryTypeManaged
+             ? PointerMemory::Device
+             : PointerMemory::Host;
 }
 
 void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host) {
