@@ -15,6 +15,8 @@ add_library(pbvr STATIC
   src/render_settings.cpp
   src/renderer.cpp
   src/scene.cpp
+  src/insitu/insitu_context.cpp
+  src/insitu/c_api.cpp
   src/stats.cpp
   src/transfer_function.cpp
   src/cpu/cpu_backend.cpp

@@ -14,6 +14,7 @@ add_executable(pbvr_tests
   test_cpu_simd.cpp
   test_emission.cpp
   test_image_metrics.cpp
+  test_insitu.cpp
   test_io.cpp
   test_mesh_generators.cpp
   test_mesh_validation.cpp
@@ -51,6 +52,7 @@ target_link_libraries(pbvr_tool_tests PRIVATE pbvr_tool_support nlohmann_json::n
 gtest_discover_tests(pbvr_tool_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
+add_subdirectory(insitu)
 if(PBVR_WITH_VTK)
   add_subdirectory(vtk)
 endif()
@@ -61,6 +63,9 @@ if(CLANG_FORMAT)
   file(GLOB_RECURSE _pbvr_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/libpbvr/*.hpp ${PROJECT_SOURCE_DIR}/libpbvr/*.cpp
        ${PROJECT_SOURCE_DIR}/libpbvr/*.cu ${PROJECT_SOURCE_DIR}/libpbvr/*.inl
+       ${PROJECT_SOURCE_DIR}/libpbvr/*.h ${PROJECT_SOURCE_DIR}/tests/*.c
+       ${PROJECT_SOURCE_DIR}/examples/*.c ${PROJECT_SOURCE_DIR}/examples/*.cpp
+       ${PROJECT_SOURCE_DIR}/examples/*.cu
        ${PROJECT_SOURCE_DIR}/tests/*.hpp
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tools/*.hpp
        ${PROJECT_SOURCE_DIR}/tools/*.cpp ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp

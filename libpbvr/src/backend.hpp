@@ -69,6 +69,10 @@ std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates = 0,
 /// Throws BackendUnavailableError when not compiled in or no device exists.
 std::unique_ptr<Backend> makeCudaBackend();
 int cudaDeviceCount();
+/// Where `pointer` points, as cudaPointerGetAttributes tells (host memory,
+/// pinned or not, is Host; managed memory is Device). Host without CUDA.
+enum class PointerMemory { Host, Device };
+PointerMemory pointerMemory(const void* pointer);
 /// Copies `count` pixels from GPU memory (throws BackendUnavailableError without CUDA).
 void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host);
 

@@ -51,6 +51,13 @@ class OutOfMemoryError : public Error {
   using Error::Error;
 };
 
+/// A valid request this build of pbvr does not carry out (the message says
+/// what and what to do instead).
+class UnsupportedError : public Error {
+ public:
+  using Error::Error;
+};
+
 /// A CUDA runtime call failed; the message carries the call, file and line.
 class CudaError : public Error {
  public:

@@ -8,6 +8,10 @@ int cudaDeviceCount() {
   return 0;
 }
 
+PointerMemory pointerMemory(const void*) {
+  return PointerMemory::Host;
+}
+
 void copyFromDevice(const Rgba*, std::size_t, Rgba*) {
   throw BackendUnavailableError("this pbvr was built without CUDA: there is no device image");
 }

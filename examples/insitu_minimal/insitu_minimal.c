@@ -1,0 +1,133 @@
+/* insitu_minimal: a stand-in solver coupled to pbvr through the C API.
+ *
+ * It advances a diffusing field on a tet mesh (explicit steps of the graph
+ * Laplacian over the tets' edges) and renders it every K steps. The mesh and
+ * the field are shared once, in place (float32 arrays and int32 tets: no
+ * copy); after each solver step that is rendered, pbvr_update_field tells pbvr
+ * the values changed. Usage: insitu_minimal [STEPS [K [OUT.png]]]
+ * (defaults 200, 20, no PNG). Prints the solver's and the renderer's times.
+ * The renderer runs on the GPU when one is present (PBVR_BACKEND_AUTO). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "pbvr/pbvr.h"
+
+#define N 33 /* points per axis */
+
+static double seconds(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+#define TRY(call)                                                                  \
+  do {                                                                             \
+    if ((call) != PBVR_STATUS_OK) {                                                \
+      fprintf(stderr, "insitu_minimal: %s: %s\n", #call, pbvr_error_message(ctx)); \
+      return 1;                                                                    \
+    }                                                                              \
+  } while (0)
+
+int main(int argc, char** argv) {
+  static const int cut[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7},
+                                {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
+  const int steps = argc > 1 ? atoi(argv[1]) : 200, every = argc > 2 ? atoi(argv[2]) : 20;
+  const int points = N * N * N, cells = 6 * (N - 1) * (N - 1) * (N - 1);
+  float *x = malloc(sizeof(float) * points), *y = malloc(sizeof(float) * points);
+  float *z = malloc(sizeof(float) * points), *t = malloc(sizeof(float) * points);
+  float* dt = malloc(sizeof(float) * points);
+  int* tets = malloc(sizeof(int) * 4 * (size_t)cells);
+  pbvr_context ctx = 0;
+  pbvr_frame_stats stats;
+  double solverSeconds = 0.0, updateSeconds = 0.0, renderSeconds = 0.0;
+  int i, j, k, c = 0, step, frames = 0;
+  char backend[16];
+  if (!x || !y || !z || !t || !dt || !tets || steps < 1 || every < 1) {
+    fprintf(stderr, "usage: insitu_minimal [STEPS >= 1 [K >= 1 [OUT.png]]]\n");
+    return 2;
+  }
+  /* The mesh: a unit cube of (N-1)^3 cells, 6 tets each; a hot spot at a corner. */
+  for (k = 0; k < N; ++k)
+    for (j = 0; j < N; ++j)
+      for (i = 0; i < N; ++i) {
+        const int p = (k * N + j) * N + i;
+        x[p] = (float)i / (N - 1);
+        y[p] = (float)j / (N - 1);
+        z[p] = (float)k / (N - 1);
+        t[p] = (i < N / 4 && j < N / 4 && k < N / 4) ? 1.0f : 0.0f;
+      }
+  for (k = 0; k + 1 < N; ++k)
+    for (j = 0; j + 1 < N; ++j)
+      for (i = 0; i + 1 < N; ++i) {
+        int corner[8], b, s, v;
+        for (b = 0; b < 8; ++b)
+          corner[b] = ((k + (b >> 2 & 1)) * N + (j + (b >> 1 & 1))) * N + (i + (b & 1));
+        for (s = 0; s < 6; ++s, ++c)
+          for (v = 0; v < 4; ++v) tets[4 * c + v] = corner[cut[s][v]];
+      }
+
+  if (pbvr_context_create(PBVR_BACKEND_AUTO, 0, &ctx) != PBVR_STATUS_OK) {
+    fprintf(stderr, "insitu_minimal: %s\n", pbvr_error_message(ctx));
+    return 1;
+  }
+  {
+    const pbvr_array ax = {x, PBVR_TYPE_FLOAT32, points, 0}, ay = {y, PBVR_TYPE_FLOAT32, points, 0};
+    const pbvr_array az = {z, PBVR_TYPE_FLOAT32, points, 0}, at = {t, PBVR_TYPE_FLOAT32, points, 0};
+    const pbvr_array ai = {tets, PBVR_TYPE_INT32, 4 * (int64_t)cells, 0};
+    const double eye[3] = {2.2, 1.6, 2.6}, target[3] = {0.5, 0.5, 0.5}, up[3] = {0, 1, 0};
+    TRY(pbvr_share_mesh(ctx, &ax, &ay, &az, &ai, cells));
+    TRY(pbvr_share_field(ctx, "temperature", &at));
+    TRY(pbvr_set_image_size(ctx, 640, 480));
+    TRY(pbvr_set_particle_budget(ctx, 2e6));
+    TRY(pbvr_set_camera(ctx, eye, target, up, 30.0));
+    TRY(pbvr_backend_name(ctx, backend, sizeof backend));
+  }
+  for (step = 1; step <= steps; ++step) {
+    const double start = seconds();
+    memset(dt, 0, sizeof(float) * points);
+    for (c = 0; c < cells; ++c) /* each edge of each tet exchanges heat */
+      for (i = 0; i < 4; ++i)
+        for (j = i + 1; j < 4; ++j) {
+          const int a = tets[4 * c + i], b = tets[4 * c + j];
+          const float flux = 0.01f * (t[b] - t[a]);
+          dt[a] += flux;
+          dt[b] -= flux;
+        }
+    for (i = 0; i < points; ++i) t[i] += dt[i];
+    solverSeconds += seconds() - start;
+    if (step % every == 0) {
+      const double updateStart = seconds();
+      double frameStart;
+      TRY(pbvr_update_field(ctx, "temperature"));
+      frameStart = seconds();
+      TRY(pbvr_render(ctx));
+      updateSeconds += frameStart - updateStart;
+      renderSeconds += seconds() - frameStart;
+      ++frames;
+    }
+  }
+  TRY(pbvr_get_frame_stats(ctx, &stats));
+  printf("insitu_minimal: %d tets, %d steps, a frame every %d (%d frames) on %s\n", cells, steps,
+         every, frames, backend);
+  printf("  solver step        %8.3f ms\n", 1e3 * solverSeconds / steps);
+  printf("  pbvr_update_field  %8.3f ms\n", frames ? 1e3 * updateSeconds / frames : 0.0);
+  printf("  pbvr_render        %8.3f ms\n", frames ? 1e3 * renderSeconds / frames : 0.0);
+  printf("  slowdown           %8.1f %% (pbvr's time / the solver's)\n",
+         100.0 * (updateSeconds + renderSeconds) / solverSeconds);
+  printf(
+      "  last frame: %llu particles projected, bytes converted %llu, uploaded %llu, "
+      "downloaded %llu\n",
+      (unsigned long long)stats.particles_projected, (unsigned long long)stats.bytes_converted,
+      (unsigned long long)stats.bytes_uploaded, (unsigned long long)stats.bytes_downloaded);
+  if (argc > 3) TRY(pbvr_write_png(ctx, argv[3]));
+  pbvr_context_destroy(ctx);
+  free(x);
+  free(y);
+  free(z);
+  free(t);
+  free(dt);
+  free(tets);
+  return 0;
+}

@@ -1,0 +1,116 @@
+// pbvr: the in-situ context, for a solver that renders its own mesh and
+// fields while it runs (the C API, pbvr/pbvr.h, wraps this class).
+//
+// What is read in place: the context builds its Scene with
+// SceneArrays::Borrow, so float32 coordinates given as three packed arrays,
+// int32 tets and float32 packed fields are read where the solver keeps them,
+// with no copy; any other layout (double, strided, interleaved, int64) is
+// converted once into the context's own arrays, and FrameStats::bytesConverted
+// of the next frame says how many bytes that took.
+//
+// The lifetime rule: every array shared with the context is read by
+// shareMesh/shareField (validation, volumes, range) and, when it was read in
+// place, again by every render() until the mesh or field is shared anew or the
+// context is destroyed. Between two calls the solver may write new values into
+// a shared field only if it calls updateField(name) (or shareField again)
+// before the next render(); values written without that render an image of
+// mixed values (never a crash: indices are validated when shared, and a mesh
+// whose coordinates change needs shareMesh).
+//
+// Frames are synchronous: render() returns when the image is complete.
+//
+// Host memory only, in this version: a pointer that CUDA reports as device
+// (or managed) memory throws UnsupportedError naming the array.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pbvr/camera.hpp"
+#include "pbvr/mesh.hpp"
+#include "pbvr/progressive.hpp"
+#include "pbvr/render_settings.hpp"
+#include "pbvr/renderer.hpp"
+#include "pbvr/scene.hpp"
+#include "pbvr/transfer_function.hpp"
+
+namespace pbvr {
+
+struct InSituOptions {
+  BackendKind backend = BackendKind::Auto;
+  /// Average the frames while the field, TF, camera and settings stay
+  /// (ProgressiveRenderer): a paused solver gets a converging image.
+  bool progressive = false;
+};
+
+class InSituContext {
+ public:
+  /// Throws BackendUnavailableError when `options.backend` cannot run here.
+  explicit InSituContext(const InSituOptions& options = {});
+  ~InSituContext();
+  InSituContext(const InSituContext&) = delete;
+  InSituContext& operator=(const InSituContext&) = delete;
+
+  BackendKind backend() const;
+
+  /// Shares the mesh: validated, volumes and bounds computed; the fields
+  /// shared before are dropped (they belonged to the old points). Throws
+  /// InvalidMeshError (the context keeps its previous mesh).
+  void shareMesh(const PointsView& points, const TetsView& tets);
+  /// Adds a field, or replaces the one of that name (a new pointer or the
+  /// same one with new values: an update, which recomputes only the field's
+  /// range and per-cell data). The first field shared is selected. Throws
+  /// InvalidArgumentError before shareMesh, InvalidMeshError for a bad field.
+  void shareField(std::string_view name, const ArrayView& values);
+  /// The field `name` has new values in the arrays already shared.
+  void updateField(std::string_view name);
+  void selectField(std::string_view name);
+
+  /// The view: Camera::frame of the mesh's bounds until set.
+  void setCamera(const Camera& camera);
+  /// Default: the "rainbow" preset over the selected field's range. With
+  /// TfRange::Field the table spans the selected field's range of each frame
+  /// (which an update may change), else the TF's own range.
+  enum class TfRange { Fixed, Field };
+  void setTransferFunction(const TransferFunction& tf, TfRange range = TfRange::Fixed);
+  void setSettings(const RenderSettings& settings);
+  const RenderSettings& settings() const { return settings_; }
+
+  /// Renders a frame of the selected field. Throws InvalidArgumentError when
+  /// no mesh or field was shared, or for settings the renderer rejects.
+  const Image& render();
+  /// The last frame's image (the progressive mean when progressive) and stats.
+  const Image& image() const;
+  const FrameStats& stats() const { return stats_; }
+  /// Frames averaged into image() (1 unless progressive).
+  int frameCount() const;
+
+ private:
+  struct SharedField {
+    std::string name;
+    ArrayView values;
+  };
+  SharedField& field(std::string_view name);
+  void rebuildScene();
+  void checkHostMemory(const void* pointer, const std::string& what) const;
+
+  Renderer renderer_;
+  std::optional<ProgressiveRenderer> progressive_;
+  Frame frame_;
+  FrameStats stats_;
+  std::optional<Scene> mesh_;   // the mesh with the first field (its meshId is kept)
+  std::optional<Scene> scene_;  // the mesh with the selected field's current values
+  std::vector<SharedField> fields_;
+  std::string selected_;
+  std::optional<Camera> camera_;
+  TransferFunction tf_ = TransferFunction::preset("rainbow");
+  TfRange tfRange_ = TfRange::Field;
+  RenderSettings settings_;
+  std::int64_t pendingConverted_ = 0;  // bytes converted since the last frame
+};
+
+}  // namespace pbvr

@@ -1,0 +1,147 @@
+/* pbvr: the in-situ C API (C99; Fortran binds it with iso_c_binding).
+ *
+ * A solver creates a context, shares its mesh and fields (read in place when
+ * their layout allows, see below), sets the view and renders frames:
+ *
+ *   pbvr_context ctx;
+ *   pbvr_context_create(PBVR_BACKEND_AUTO, 0, &ctx);
+ *   pbvr_share_mesh(ctx, &x, &y, &z, &tets, cell_count);
+ *   pbvr_share_field(ctx, "T", &t);
+ *   for (step...) { advance(t); pbvr_update_field(ctx, "T"); pbvr_render(ctx); }
+ *   pbvr_context_destroy(ctx);
+ *
+ * Every call returns a pbvr_status; on failure pbvr_error_message(ctx) names
+ * the argument and the problem, the call changed nothing, and the context
+ * stays usable. No C++ exception crosses this header.
+ *
+ * Read in place: float32 coordinates as three packed arrays (stride 0 or 4),
+ * int32 tets and float32 packed fields are read where they are, with no
+ * copy. Other layouts (float64, strided, interleaved, int64) are converted
+ * once, when shared or updated, into the context's own float arrays; the
+ * next frame's stats say how many bytes (bytes_converted).
+ *
+ * Lifetime rule: pbvr reads a shared array during the share/update call and,
+ * if it was read in place, during every pbvr_render until the mesh or field
+ * is shared again or the context is destroyed. Frames are synchronous: when
+ * pbvr_render returns, pbvr reads nothing until the next call, so the solver
+ * may write its arrays between calls, and must call pbvr_update_field (or
+ * pbvr_share_mesh for moved points) before rendering the new values.
+ *
+ * Memory: host arrays only in this version; a pointer CUDA reports as device
+ * or managed memory gets PBVR_STATUS_UNSUPPORTED.
+ *
+ * Threads: calls on one context must not overlap; different contexts may be
+ * used from different threads at once.
+ */
+#ifndef PBVR_PBVR_H
+#define PBVR_PBVR_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum pbvr_status {
+  PBVR_STATUS_OK = 0,
+  PBVR_STATUS_INVALID_ARGUMENT = 1, /* a null pointer, a bad size, enum or setting */
+  PBVR_STATUS_INVALID_HANDLE = 2,   /* a context never created or already destroyed */
+  PBVR_STATUS_INVALID_MESH = 3,     /* validation failed: an index out of range, a NaN, ... */
+  PBVR_STATUS_BACKEND_UNAVAILABLE = 4,
+  PBVR_STATUS_OUT_OF_MEMORY = 5,
+  PBVR_STATUS_FILE_ERROR = 6,
+  PBVR_STATUS_UNSUPPORTED = 7,   /* valid, but not done by this version (the message says) */
+  PBVR_STATUS_BACKEND_ERROR = 8, /* a CUDA call failed */
+  PBVR_STATUS_INTERNAL_ERROR = 9
+} pbvr_status;
+
+typedef enum pbvr_backend {
+  PBVR_BACKEND_AUTO = 0, /* CUDA when a GPU is present, else the CPU */
+  PBVR_BACKEND_CPU = 1,
+  PBVR_BACKEND_CUDA = 2
+} pbvr_backend;
+
+typedef enum pbvr_type {
+  PBVR_TYPE_FLOAT32 = 0,
+  PBVR_TYPE_FLOAT64 = 1,
+  PBVR_TYPE_INT32 = 2,
+  PBVR_TYPE_INT64 = 3
+} pbvr_type;
+
+/* A strided array the solver owns. stride_bytes 0: packed. */
+typedef struct pbvr_array {
+  const void* data;
+  int32_t type; /* a pbvr_type */
+  int64_t count;
+  int64_t stride_bytes;
+} pbvr_array;
+
+/* A context handle: a number, never reused, so a destroyed one is recognised. */
+typedef uint64_t pbvr_context;
+
+/* flags of pbvr_context_create */
+#define PBVR_PROGRESSIVE 1u /* average frames while field, view and settings stay */
+
+pbvr_status pbvr_context_create(int32_t backend, uint32_t flags, pbvr_context* out);
+pbvr_status pbvr_context_destroy(pbvr_context ctx);
+/* The last failure's message for ctx (a message about the handle itself when
+ * ctx is not a live context); "" after a success. Valid until the next call
+ * on ctx from this thread. Never null. */
+const char* pbvr_error_message(pbvr_context ctx);
+/* "cpu" or "cuda" into name (capacity bytes, NUL-terminated). */
+pbvr_status pbvr_backend_name(pbvr_context ctx, char* name, size_t capacity);
+
+/* x, y, z: point_count values each (the same count); tets: 4 * cell_count
+ * indices, zero-based, int32 or int64, packed. Drops the fields shared before. */
+pbvr_status pbvr_share_mesh(pbvr_context ctx, const pbvr_array* x, const pbvr_array* y,
+                            const pbvr_array* z, const pbvr_array* tets, int64_t cell_count);
+/* Adds the field `name` (one value per point), or replaces it (an update).
+ * The first field shared is the one rendered until pbvr_select_field. */
+pbvr_status pbvr_share_field(pbvr_context ctx, const char* name, const pbvr_array* values);
+/* The arrays of field `name` hold new values. */
+pbvr_status pbvr_update_field(pbvr_context ctx, const char* name);
+pbvr_status pbvr_select_field(pbvr_context ctx, const char* name);
+
+/* Image size in pixels (1..32768), subpixel level l (1..16), particle budget. */
+pbvr_status pbvr_set_image_size(pbvr_context ctx, int32_t width, int32_t height);
+pbvr_status pbvr_set_subpixel_level(pbvr_context ctx, int32_t level);
+pbvr_status pbvr_set_particle_budget(pbvr_context ctx, double particles);
+pbvr_status pbvr_set_seed(pbvr_context ctx, uint64_t seed);
+/* A perspective look-at camera; near/far are fitted to the mesh. Until set,
+ * the whole mesh is framed from +z. */
+pbvr_status pbvr_set_camera(pbvr_context ctx, const double eye[3], const double target[3],
+                            const double up[3], double fov_y_degrees);
+/* entries RGBA floats in [0, 1] (4 * entries values, 2..65536 entries) over
+ * [range_min, range_max]; range_min == range_max: the selected field's range
+ * at each frame (the default TF is a rainbow over that range). */
+pbvr_status pbvr_set_transfer_function(pbvr_context ctx, const float* rgba, int32_t entries,
+                                       float range_min, float range_max);
+
+/* Renders a frame of the selected field (synchronous). */
+pbvr_status pbvr_render(pbvr_context ctx);
+/* The last image: width * height RGBA floats, row 0 at the top, into rgba
+ * (capacity floats). */
+pbvr_status pbvr_copy_image(pbvr_context ctx, float* rgba, int64_t capacity);
+pbvr_status pbvr_image_size(pbvr_context ctx, int32_t* width, int32_t* height);
+pbvr_status pbvr_write_png(pbvr_context ctx, const char* path);
+
+typedef struct pbvr_frame_stats {
+  int64_t cells;
+  uint64_t particles_generated;
+  uint64_t particles_emitted;
+  uint64_t particles_projected;
+  uint64_t bytes_uploaded;   /* host to device, this frame */
+  uint64_t bytes_downloaded; /* device to host, this frame */
+  uint64_t bytes_converted;  /* shared arrays converted since the last frame */
+  double total_ms;
+  int32_t frames_averaged; /* 1, or the progressive run's length */
+} pbvr_frame_stats;
+
+pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PBVR_PBVR_H */

@@ -1,0 +1,136 @@
+#include "pbvr/insitu.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "backend.hpp"
+#include "mesh_analysis.hpp"
+#include "pbvr/error.hpp"
+
+namespace pbvr {
+
+InSituContext::InSituContext(const InSituOptions& options) : renderer_(options.backend) {
+  if (options.progressive) progressive_.emplace(renderer_.backend());
+}
+
+InSituContext::~InSituContext() = default;
+
+BackendKind InSituContext::backend() const {
+  return renderer_.backend();
+}
+
+void InSituContext::checkHostMemory(const void* pointer, const std::string& what) const {
+  if (detail::pointerMemory(pointer) == detail::PointerMemory::Device)
+    throw UnsupportedError(what +
+                           " is in GPU memory: this version of the in-situ API reads host memory "
+                           "only; share a host copy");
+}
+
+void InSituContext::shareMesh(const PointsView& points, const TetsView& tets) {
+  checkHostMemory(points.x.data, "the x coordinates");
+  checkHostMemory(points.y.data, "the y coordinates");
+  checkHostMemory(points.z.data, "the z coordinates");
+  checkHostMemory(tets.data, "the tets");
+  Scene mesh(points, tets, SceneArrays::Borrow);
+  pendingConverted_ += mesh.bytesConverted();
+  mesh_.emplace(std::move(mesh));
+  fields_.clear();
+  selected_.clear();
+  scene_.reset();
+  if (progressive_) progressive_->reset();
+}
+
+InSituContext::SharedField& InSituContext::field(std::string_view name) {
+  for (SharedField& f : fields_)
+    if (f.name == name) return f;
+  std::string names;
+  for (const SharedField& f : fields_) names += (names.empty() ? "" : ", ") + f.name;
+  throw InvalidArgumentError("no field '" + std::string(name) +
+                             "' was shared (fields: " + (names.empty() ? "none" : names) + ")");
+}
+
+void InSituContext::shareField(std::string_view name, const ArrayView& values) {
+  if (!mesh_) throw InvalidArgumentError("share the mesh before its fields");
+  if (name.empty()) throw InvalidArgumentError("a field needs a name");
+  checkHostMemory(values.data, "field '" + std::string(name) + "'");
+  const FieldView view{std::string(name), values};
+  const bool selected = selected_.empty() || selected_ == name;
+  if (selected) {
+    // Validates before anything changes.
+    Scene scene(*mesh_, view, SceneArrays::Borrow);
+    pendingConverted_ += scene.bytesConverted();
+    scene_.emplace(std::move(scene));
+    selected_ = std::string(name);
+  } else {
+    detail::checkField(view, mesh_->pointCount());
+  }
+  auto existing = std::find_if(fields_.begin(), fields_.end(),
+                               [&](const SharedField& f) { return f.name == name; });
+  if (existing != fields_.end())
+    existing->values = values;
+  else
+    fields_.push_back({std::string(name), values});
+}
+
+void InSituContext::updateField(std::string_view name) {
+  const SharedField& shared = field(name);
+  shareField(shared.name, shared.values);
+}
+
+void InSituContext::selectField(std::string_view name) {
+  const SharedField& shared = field(name);
+  if (shared.name == selected_) return;
+  Scene scene(*mesh_, FieldView{shared.name, shared.values}, SceneArrays::Borrow);
+  pendingConverted_ += scene.bytesConverted();
+  scene_.emplace(std::move(scene));
+  selected_ = shared.name;
+}
+
+void InSituContext::setCamera(const Camera& camera) {
+  camera.validate();
+  camera_ = camera;
+}
+
+void InSituContext::setTransferFunction(const TransferFunction& tf, TfRange range) {
+  tf_ = tf;
+  tfRange_ = range;
+}
+
+void InSituContext::setSettings(const RenderSettings& settings) {
+  settings.validate();
+  settings_ = settings;
+}
+
+const Image& InSituContext::render() {
+  if (!mesh_) throw InvalidArgumentError("no mesh was shared");
+  if (!scene_) throw InvalidArgumentError("no field was shared");
+  TransferFunction tf = tf_;
+  if (tfRange_ == TfRange::Field) {
+    const float lo = scene_->scalarMin();
+    const float hi = scene_->scalarMax() > lo ? scene_->scalarMax() : lo + 1.0f;
+    tf.setRange(lo, hi);
+  }
+  const Camera camera = camera_.value_or(
+      Camera::frame(scene_->bounds(), static_cast<double>(settings_.width) / settings_.height));
+  if (progressive_) {
+    progressive_->renderNext(*scene_, tf, camera, settings_);
+    stats_ = progressive_->lastStats();
+  } else {
+    renderer_.render(*scene_, tf, camera, settings_, frame_);
+    stats_ = frame_.stats;
+  }
+  stats_.bytesConverted = static_cast<std::uint64_t>(pendingConverted_);
+  pendingConverted_ = 0;
+  return image();
+}
+
+const Image& InSituContext::image() const {
+  return progressive_ ? progressive_->average() : frame_.image;
+}
+
+int InSituContext::frameCount() const {
+  if (progressive_) return progressive_->frameCount();
+  return frame_.image.pixels.empty() ? 0 : 1;
+}
+
+}  // namespace pbvr

@@ -1,0 +1,208 @@
+// The in-situ path from C++: Scene's borrowed arrays and field updates, and
+// InSituContext, on every backend. (The C and Fortran shells: tests/insitu/.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "pbvr/error.hpp"
+#include "pbvr/insitu.hpp"
+#include "pbvr/mesh_generators.hpp"
+#include "pbvr/renderer.hpp"
+#include "support/backends.hpp"
+#include "support/scenes.hpp"
+
+namespace pbvr {
+namespace {
+
+bool identical(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height && a.pixels.size() == b.pixels.size() &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Rgba)) == 0;
+}
+
+// The SPX mesh as a solver holds it: float32 coordinates in three arrays,
+// int32 tets and a float field, all packed.
+struct SolverArrays {
+  std::vector<float> x, y, z, density;
+  std::vector<std::int32_t> tets;
+  explicit SolverArrays(const TetMesh& mesh) {
+    for (std::int64_t p = 0; p < mesh.pointCount(); ++p) {
+      x.push_back(static_cast<float>(mesh.xyz[3 * p]));
+      y.push_back(static_cast<float>(mesh.xyz[3 * p + 1]));
+      z.push_back(static_cast<float>(mesh.xyz[3 * p + 2]));
+      density.push_back(static_cast<float>(mesh.fields[0].values[p]));
+    }
+    tets.assign(mesh.tets.begin(), mesh.tets.end());
+  }
+  std::int64_t points() const { return static_cast<std::int64_t>(x.size()); }
+  std::int64_t cells() const { return static_cast<std::int64_t>(tets.size() / 4); }
+  PointsView pointsView() const {
+    return PointsView::separate(x.data(), y.data(), z.data(), points());
+  }
+  TetsView tetsView() const { return TetsView::of(tets.data(), cells()); }
+  TetMeshView view() const {
+    return {pointsView(), tetsView(), {{"density", ArrayView::of(density.data(), points())}}};
+  }
+  // New values a solver step might write.
+  void advance() {
+    for (std::size_t p = 0; p < density.size(); ++p)
+      density[p] = 0.5f * density[p] + 0.25f * std::sin(4.0f * x[p]);
+  }
+};
+
+RenderSettings smallFrame() {
+  RenderSettings settings;
+  settings.width = 80;
+  settings.height = 60;
+  settings.particleBudget = 200'000;
+  return settings;
+}
+
+TEST(SceneArrays, BorrowReadsPackedFloatArraysInPlace) {
+  const SolverArrays solver(test::spxMesh());
+  const Scene scene(solver.view(), "density", SceneArrays::Borrow);
+  EXPECT_EQ(scene.bytesConverted(), 0);
+  EXPECT_EQ(scene.px().data(), solver.x.data());
+  EXPECT_EQ(scene.tets().data(), solver.tets.data());
+  EXPECT_EQ(scene.scalar().data(), solver.density.data());
+  // Copy (the default) owns everything.
+  const Scene copied(solver.view(), "density");
+  EXPECT_NE(copied.px().data(), solver.x.data());
+  EXPECT_EQ(copied.bytesConverted(), 16 * solver.points() + 16 * solver.cells());
+}
+
+TEST(SceneArrays, BorrowConvertsOnlyWhatTheKernelsCannotRead) {
+  const TetMesh mesh = test::spxMesh();  // double, interleaved, int64
+  const Scene scene(mesh.view(), "density", SceneArrays::Borrow);
+  EXPECT_EQ(scene.bytesConverted(), 16 * mesh.pointCount() + 16 * mesh.cellCount());
+  const SolverArrays solver(mesh);
+  TetMeshView mixed = solver.view();
+  mixed.tets = TetsView::of(mesh.tets.data(), mesh.cellCount());  // int64: converted
+  EXPECT_EQ(Scene(mixed, "density", SceneArrays::Borrow).bytesConverted(), 16 * mesh.cellCount());
+}
+
+TEST(SceneArrays, AFieldUpdateKeepsTheMeshAndRendersAsAFreshScene) {
+  SolverArrays solver(test::spxMesh());
+  const Scene first(solver.view(), "density", SceneArrays::Borrow);
+  solver.advance();
+  const Scene updated(first,
+                      FieldView{"density", ArrayView::of(solver.density.data(), solver.points())},
+                      SceneArrays::Borrow);
+  EXPECT_EQ(updated.meshId(), first.meshId());
+  EXPECT_NE(updated.id(), first.id());
+  EXPECT_EQ(updated.px().data(), first.px().data());
+  EXPECT_EQ(updated.bytesConverted(), 0);
+  const Scene fresh(solver.view(), "density");
+  EXPECT_EQ(updated.scalarMin(), fresh.scalarMin());
+  EXPECT_EQ(updated.scalarMax(), fresh.scalarMax());
+  // A bad field is refused and changes nothing.
+  std::vector<float> nan(solver.density);
+  nan[7] = std::nanf("");
+  EXPECT_THROW(Scene(first, FieldView{"d", ArrayView::of(nan.data(), solver.points())}),
+               InvalidMeshError);
+  EXPECT_THROW(Scene(first, FieldView{"d", ArrayView::of(nan.data(), solver.points() - 1)}),
+               InvalidMeshError);
+}
+
+TEST(SceneArrays, AMeshWithoutAFieldIsNotRendered) {
+  const SolverArrays solver(test::spxMesh());
+  const Scene mesh(solver.pointsView(), solver.tetsView(), SceneArrays::Borrow);
+  EXPECT_EQ(mesh.cellCount(), solver.cells());
+  Renderer renderer(BackendKind::Cpu);
+  EXPECT_THROW(
+      renderer.render(mesh, TransferFunction(), Camera::frame(mesh.bounds(), 1.0), smallFrame()),
+      InvalidArgumentError);
+}
+
+using InSitu = test::BackendTest;
+
+TEST_P(InSitu, AFieldUpdateGivesTheImageOfAFreshRenderBitForBit) {
+  SolverArrays solver(test::spxMesh());
+  Renderer renderer(GetParam());
+  const Scene first(solver.view(), "density", SceneArrays::Borrow);
+  const TransferFunction tf = TransferFunction::preset("rainbow", 0.6f);
+  const Camera camera = Camera::frame(first.bounds(), 80.0 / 60.0, 30.0, 20.0);
+  TransferFunction ranged = tf;
+  ranged.setRange(-1.0f, 1.0f);
+  Frame frame = renderer.render(first, ranged, camera, smallFrame());
+  if (GetParam() == BackendKind::Cuda) {
+    // The first frame uploads the mesh and the field; an update only the field.
+    EXPECT_GE(frame.stats.bytesUploaded,
+              static_cast<std::uint64_t>(16 * solver.points() + 24 * solver.cells()));
+  }
+  solver.advance();
+  const Scene updated(first,
+                      FieldView{"density", ArrayView::of(solver.density.data(), solver.points())},
+                      SceneArrays::Borrow);
+  renderer.render(updated, ranged, camera, smallFrame(), frame);
+  if (GetParam() == BackendKind::Cuda) {
+    EXPECT_EQ(frame.stats.bytesUploaded, static_cast<std::uint64_t>(4 * solver.points()));
+    EXPECT_EQ(frame.stats.bytesDownloaded, 80u * 60u * sizeof(Rgba));
+  } else {
+    EXPECT_EQ(frame.stats.bytesUploaded, 0u);
+    EXPECT_EQ(frame.stats.bytesDownloaded, 0u);
+  }
+  Renderer freshRenderer(GetParam());
+  const Frame expected =
+      freshRenderer.render(Scene(solver.view(), "density"), ranged, camera, smallFrame());
+  EXPECT_TRUE(identical(frame.image, expected.image));
+}
+
+TEST_P(InSitu, TheContextReadsPackedArraysInPlaceAndUpdatesAsAFreshRender) {
+  SolverArrays solver(test::spxMesh());
+  InSituContext context({.backend = GetParam()});
+  context.setSettings(smallFrame());
+  context.shareMesh(solver.pointsView(), solver.tetsView());
+  context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  context.render();
+  EXPECT_EQ(context.stats().bytesConverted, 0u);
+  EXPECT_GT(context.stats().particlesProjected, 0u);
+  solver.advance();
+  context.updateField("density");
+  const Image updated = context.render();
+  EXPECT_EQ(context.stats().bytesConverted, 0u);
+
+  InSituContext fresh({.backend = GetParam()});
+  fresh.setSettings(smallFrame());
+  const TetMesh doubles = [&] {
+    TetMesh mesh = test::spxMesh();
+    for (std::size_t p = 0; p < solver.density.size(); ++p)
+      mesh.fields[0].values[p] = solver.density[p];
+    return mesh;
+  }();
+  const TetMeshView view = doubles.view();
+  fresh.shareMesh(view.points, view.tets);  // double, interleaved, int64: converted
+  fresh.shareField("density", view.fields[0].values);
+  EXPECT_TRUE(identical(fresh.render(), updated));
+  EXPECT_EQ(fresh.stats().bytesConverted,
+            static_cast<std::uint64_t>(16 * solver.points() + 16 * solver.cells()));
+}
+
+TEST_P(InSitu, InvalidCallsChangeNothing) {
+  SolverArrays solver(test::spxMesh());
+  InSituContext context({.backend = GetParam()});
+  context.setSettings(smallFrame());
+  EXPECT_THROW(context.render(), InvalidArgumentError);
+  EXPECT_THROW(context.shareField("density", ArrayView::of(solver.density.data(), 3)),
+               InvalidArgumentError);  // no mesh yet
+  context.shareMesh(solver.pointsView(), solver.tetsView());
+  context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  const Image before = context.render();
+  std::vector<std::int32_t> broken(solver.tets);
+  broken[5] = -1;
+  EXPECT_THROW(context.shareMesh(solver.pointsView(), TetsView::of(broken.data(), solver.cells())),
+               InvalidMeshError);
+  EXPECT_THROW(context.shareField("density", ArrayView::of(solver.density.data(), 3)),
+               InvalidMeshError);
+  EXPECT_THROW(context.selectField("none"), InvalidArgumentError);
+  RenderSettings bad = smallFrame();
+  bad.subpixelLevel = 0;
+  EXPECT_THROW(context.setSettings(bad), InvalidArgumentError);
+  EXPECT_TRUE(identical(context.render(), before));
+}
+
+PBVR_INSTANTIATE_FOR_BACKENDS(InSitu);
+
+}  // namespace
+}  // namespace pbvr
