@@ -5,6 +5,7 @@
 // UseManualTime: render() returns after the device has finished, so it covers its work.
 #include <benchmark/benchmark.h>
 #include <algorithm>
+#include <chrono>
 
 #include <cctype>
 #include <cstdint>
@@ -52,6 +53,11 @@ struct FrameCase {
   bool imageOnDevice = false;
   bool cameraOnly = false;  // every frame the same seed, a new camera: the budget is kept
   bool stageTimes = true;   // RenderSettings::stageTimes
+  /// The in-situ frame: each frame first updates the field (new values in the
+  /// solver's array, read in place: Scene(scene, field, Borrow)), as a solver
+  /// that renders every k steps pays it. The update's host time is part of
+  /// the frame's time (ms_update).
+  bool fieldUpdate = false;
   /// Pre-classification colours the vertices and interpolates RGBA per
   /// particle: another sampling path than post's TF lookup.
   Classification classification = Classification::Post;
@@ -197,7 +203,34 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
     Frame frame = renderer.render(scene, tf, camera, settings);
     FrameTotals totals;
     double azimuth = kAzimuthDegrees;
+    // Two versions of the field, alternated: the values change every frame
+    // (so the per-cell bounds must be recomputed) and stay in the TF's range.
+    std::vector<float> fields[2];
+    if (frameCase.fieldUpdate) {
+      fields[0].assign(scene.scalar().begin(), scene.scalar().end());
+      fields[1] = fields[0];
+      const float lo = scene.scalarMin();
+      // 2% lower: the same work as the first version, other values.
+      for (float& v : fields[1]) v = lo + 0.98f * (v - lo);
+    }
+    double updateMs = 0.0;
     for (auto _ : state) {
+      if (frameCase.fieldUpdate) {
+        const std::vector<float>& values = fields[totals.frames % 2];
+        const auto start = std::chrono::steady_clock::now();
+        const Scene updated(
+            scene, FieldView{scene.fieldName(), ArrayView::of(values.data(), scene.pointCount())},
+            SceneArrays::Borrow);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        renderer.render(updated, tf, camera, settings, frame);
+        frame.stats.totalMs += ms;
+        updateMs += ms;
+        state.SetIterationTime(frame.stats.totalMs / 1000.0);
+        totals.add(frame.stats);
+        continue;
+      }
       if (frameCase.cameraOnly) {
         // A viewer turning the mesh: the budget is kept from frame to frame.
         azimuth += 1.0;
@@ -214,6 +247,10 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
     }
     state.SetLabel(frame.stats.device);
     totals.report(state, static_cast<double>(settings.particleBudget));
+    if (frameCase.fieldUpdate && totals.frames > 0) {
+      state.counters["ms_update"] = updateMs / static_cast<double>(totals.frames);
+      state.counters["bytes_uploaded"] = static_cast<double>(frame.stats.bytesUploaded);
+    }
   } catch (const std::exception& error) {
     state.SkipWithError(error.what());
   }
@@ -258,6 +295,13 @@ void registerAll() {
         frameCase.cameraOnly = true;
         registerFrame("BM_CameraMove/" + frameCase.mesh + "/" + suffix, frameCase, backend);
       }
+    }
+    // The in-situ frame, a field update then a frame, beside the camera-move
+    // frame (its goal: at most 1.5x). The image stays where the backend has it.
+    for (FrameCase frameCase : {dragon, bluntfin}) {
+      frameCase.imageOnDevice = gpu;
+      frameCase.fieldUpdate = true;
+      registerFrame("BM_InSituFrame/" + frameCase.mesh + "/" + suffix, frameCase, backend);
     }
     // A TF transparent over the low part of the range: cells that stay below
     // it draw no candidates.
