@@ -263,10 +263,22 @@ class CpuBackend final : public Backend {
     const bool scratch = firstPass && lastPass;
     const std::uint64_t pixelRowsPerTile =
         layout.rowsPerTile / static_cast<std::uint64_t>(plan.level);
+    const Rgba empty = emptyPixel(superimpose);
     parallelForWorkers(
         threads, static_cast<std::int64_t>(layout.tileCount), 1,
         [&](int worker, std::int64_t begin, std::int64_t end) {
           for (std::int64_t tile = begin; tile < end; ++tile) {
+            const std::uint64_t rowBegin = static_cast<std::uint64_t>(tile) * pixelRowsPerTile;
+            const std::uint64_t rowEnd = std::min<std::uint64_t>(
+                rowBegin + pixelRowsPerTile, static_cast<std::uint64_t>(plan.height));
+            if (scratch && bins_.tileEmpty(static_cast<std::uint64_t>(tile))) {
+              // No particle in the tile: its pixels are all the empty pixel,
+              // without clearing or reading its keys (a sparse TF leaves most
+              // tiles so).
+              std::fill(target.begin() + static_cast<std::ptrdiff_t>(rowBegin * plan.width),
+                        target.begin() + static_cast<std::ptrdiff_t>(rowEnd * plan.width), empty);
+              continue;
+            }
             const std::uint64_t offset = static_cast<std::uint64_t>(tile) * layout.subpixelsPerTile;
             std::uint64_t* tileKeys =
                 scratch
@@ -278,9 +290,6 @@ class CpuBackend final : public Backend {
                         kEmptyKey);
             bins_.reduceInto(static_cast<std::uint64_t>(tile), tileKeys);
             if (!lastPass) continue;
-            const std::uint64_t rowBegin = static_cast<std::uint64_t>(tile) * pixelRowsPerTile;
-            const std::uint64_t rowEnd = std::min<std::uint64_t>(
-                rowBegin + pixelRowsPerTile, static_cast<std::uint64_t>(plan.height));
             for (std::uint64_t y = rowBegin; y < rowEnd; ++y)
               for (int x = 0; x < plan.width; ++x)
                 target[y * static_cast<std::uint64_t>(plan.width) + static_cast<std::uint64_t>(x)] =

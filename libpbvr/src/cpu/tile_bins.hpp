@@ -80,6 +80,9 @@ class TileBins {
   /// `tileKeys` are the tile's keys (subpixel 0 is the tile's first).
   void reduceInto(std::uint64_t tile, std::uint64_t* tileKeys) const;
 
+  /// After seal(): no particle landed in `tile` this pass.
+  bool tileEmpty(std::uint64_t tile) const { return tileStart_[tile] == tileStart_[tile + 1]; }
+
  private:
   static constexpr std::uint32_t kNoBlock = ~0u;
   Writer::OpenBlock takeBlock(std::uint64_t tile, std::uint32_t full);
