@@ -17,6 +17,7 @@ add_library(pbvr STATIC
   src/scene.cpp
   src/insitu/insitu_context.cpp
   src/insitu/c_api.cpp
+  src/insitu/time_budget.cpp
   src/stats.cpp
   src/transfer_function.cpp
   src/cpu/cpu_backend.cpp

@@ -2,10 +2,13 @@
 // InSituContext, on every backend. (The C and Fortran shells: tests/insitu/.)
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <vector>
 
+#include "insitu/time_budget.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/insitu.hpp"
 #include "pbvr/mesh_generators.hpp"
@@ -200,6 +203,119 @@ TEST_P(InSitu, InvalidCallsChangeNothing) {
   bad.subpixelLevel = 0;
   EXPECT_THROW(context.setSettings(bad), InvalidArgumentError);
   EXPECT_TRUE(identical(context.render(), before));
+}
+
+// A frame's time as a renderer's: a fixed cost and a cost per particle.
+struct Plant {
+  double fixedMs, msPerParticle;
+  double operator()(std::uint64_t particles) const {
+    return fixedMs + msPerParticle * static_cast<double>(particles);
+  }
+};
+
+// Frames until the measured time is within the dead band of the target,
+// checking that it approaches from one side without crossing (no overshoot).
+int framesToSettle(detail::TimeBudgetController& controller, const Plant& plant, double target) {
+  const double band = detail::TimeBudgetController::kDeadBand;
+  const bool fromAbove = plant(controller.budget()) > target;
+  for (int frame = 1; frame <= 50; ++frame) {
+    const double ms = plant(controller.budget());
+    if (std::abs(target / ms - 1.0) <= band) return frame;
+    if (fromAbove)
+      EXPECT_GT(ms, target * (1.0 - band)) << "overshoot below, frame " << frame;
+    else
+      EXPECT_LT(ms, target * (1.0 + band)) << "overshoot above, frame " << frame;
+    controller.update(ms, target);
+  }
+  return 1000;
+}
+
+TEST(TimeBudget, SettlesWithinTenFramesWithoutOvershoot) {
+  // Unlimited, the frame takes 100 ms; a fifth of it does not depend on the budget.
+  const Plant plant{20.0, 80.0 / 60e6};
+  detail::TimeBudgetController controller(60'000'000, 10'000);
+  EXPECT_LE(framesToSettle(controller, plant, 50.0), 10);
+  EXPECT_LT(controller.budget(), 60'000'000u);
+  // The budget changes: settles again, down to a frame that is mostly fixed
+  // cost, then back up.
+  EXPECT_LE(framesToSettle(controller, plant, 25.0), 10);
+  EXPECT_LE(framesToSettle(controller, plant, 60.0), 10);
+}
+
+TEST(TimeBudget, NoisyFramesStayNearTheTarget) {
+  const Plant plant{5.0, 1e-6};
+  detail::TimeBudgetController controller(100'000'000, 10'000);
+  std::uint32_t state = 12345;
+  auto noisy = [&](double ms) {  // +-5%, deterministic
+    state = state * 1664525u + 1013904223u;
+    return ms * (0.95 + 0.1 * (state >> 8) / double(1 << 24));
+  };
+  for (int frame = 0; frame < 10; ++frame)
+    controller.update(noisy(plant(controller.budget())), 20.0);
+  for (int frame = 0; frame < 40; ++frame) {
+    const double ms = plant(controller.budget());
+    EXPECT_NEAR(ms, 20.0, 2.0) << "frame " << frame;  // within 10% of the target
+    controller.update(noisy(ms), 20.0);
+  }
+}
+
+TEST(TimeBudget, RisesBackAndStaysWithinItsBounds) {
+  const Plant plant{1.0, 1e-6};
+  detail::TimeBudgetController controller(4'000'000, 10'000);
+  for (int i = 0; i < 20; ++i) controller.update(plant(controller.budget()), 1.5);  // tight
+  const std::uint64_t tight = controller.budget();
+  EXPECT_NEAR(plant(tight), 1.5, 0.05);
+  for (int i = 0; i < 20; ++i) controller.update(plant(controller.budget()), 100.0);  // loose
+  EXPECT_EQ(controller.budget(), 4'000'000u);  // never above the user's budget
+  for (int i = 0; i < 20; ++i) controller.update(plant(controller.budget()), 0.5);  // impossible
+  EXPECT_EQ(controller.budget(), 10'000u);  // never below the minimum
+}
+
+TEST(TimeBudget, NoiseInsideTheDeadBandLeavesTheBudget) {
+  detail::TimeBudgetController controller(1'000'000, 10'000);
+  for (const double ms : {10.1, 9.9, 10.15, 9.85}) controller.update(ms, 10.0);
+  EXPECT_EQ(controller.budget(), 1'000'000u);
+  controller.update(0.0, 10.0);  // nothing measured
+  controller.update(std::nan(""), 10.0);
+  EXPECT_EQ(controller.budget(), 1'000'000u);
+}
+
+TEST_P(InSitu, ATimeBudgetLowersTheParticleBudgetToMeetIt) {
+  SolverArrays solver(test::spxMesh());
+  InSituContext context({.backend = GetParam()});
+  RenderSettings settings = smallFrame();
+  settings.width = 320;
+  settings.height = 240;
+  settings.particleBudget = 8'000'000;
+  context.setSettings(settings);
+  context.shareMesh(solver.pointsView(), solver.tetsView());
+  context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  double unlimited = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    context.render();
+    unlimited = context.report().renderMs;
+  }
+  const double target = unlimited / 3.0;
+  context.setTimeBudget({.msPerFrame = target});
+  for (int frame = 0; frame < 12; ++frame) context.render();
+  EXPECT_LT(context.report().particleBudget, 8'000'000u / 2);
+  EXPECT_EQ(context.report().targetMs, target);
+  // Loose: a shared machine's frame times are noisy.
+  EXPECT_NEAR(context.report().renderMs, target, 0.35 * target);
+
+  // A share of the wall time: the target follows the solver's time.
+  context.setTimeBudget({.share = 0.25});
+  for (int frame = 0; frame < 3; ++frame) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the solver's step
+    context.render();
+  }
+  const InSituFrameReport& report = context.report();
+  EXPECT_GE(report.solverMs, 5.0);
+  EXPECT_NEAR(report.targetMs, report.solverMs / 3.0, 1e-9);
+  EXPECT_NEAR(report.share, report.renderMs / (report.solverMs + report.renderMs), 1e-12);
+  EXPECT_THROW(context.setTimeBudget({.share = 1.0}), InvalidArgumentError);
+  EXPECT_THROW(context.setTimeBudget({.msPerFrame = 5.0, .share = 0.1}), InvalidArgumentError);
+  EXPECT_THROW(context.setTimeBudget({.msPerFrame = -1.0}), InvalidArgumentError);
 }
 
 PBVR_INSTANTIATE_FOR_BACKENDS(InSitu);

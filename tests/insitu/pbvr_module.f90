@@ -26,6 +26,9 @@ module pbvr
     integer(c_int64_t) :: bytes_uploaded, bytes_downloaded, bytes_converted
     real(c_double) :: total_ms
     integer(c_int32_t) :: frames_averaged
+    real(c_double) :: gpu_ms
+    integer(c_int64_t) :: particle_budget
+    real(c_double) :: render_ms, solver_ms, target_ms, share
   end type
 
   ! The C enums are ints: the status comes back as integer(c_int).
@@ -63,6 +66,11 @@ module pbvr
       import :: c_int, c_int32_t, c_int64_t
       integer(c_int64_t), value :: ctx
       integer(c_int32_t), value :: width, height
+    end function
+    integer(c_int) function pbvr_set_time_budget(ctx, ms_per_frame, share) bind(c)
+      import :: c_int, c_int64_t, c_double
+      integer(c_int64_t), value :: ctx
+      real(c_double), value :: ms_per_frame, share
     end function
     integer(c_int) function pbvr_render(ctx) bind(c)
       import :: c_int, c_int64_t

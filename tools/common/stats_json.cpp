@@ -35,6 +35,7 @@ std::string statsJson(const FrameStats& stats) {
   json["bytes_uploaded"] = stats.bytesUploaded;
   json["bytes_downloaded"] = stats.bytesDownloaded;
   json["bytes_converted"] = stats.bytesConverted;
+  json["gpu_ms"] = number(stats.gpuMs);
   nlohmann::ordered_json& ms = json["ms"] = nlohmann::ordered_json::object();
   for (const auto& [stage, milliseconds] : stats.stageMs) ms[stage] = number(milliseconds);
   json["total_ms"] = number(stats.totalMs);

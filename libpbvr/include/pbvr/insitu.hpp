@@ -23,6 +23,7 @@
 // (or managed) memory throws UnsupportedError naming the array.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -39,6 +40,31 @@
 #include "pbvr/transfer_function.hpp"
 
 namespace pbvr {
+namespace detail {
+class TimeBudgetController;
+}
+
+/// How much time the renderer may take (at most one of the two non-zero).
+/// Measured on the GPU with CUDA events (FrameStats::gpuMs) on the CUDA
+/// backend, as the frame's wall time on the CPU.
+struct TimeBudget {
+  /// Milliseconds per frame; 0: no such limit.
+  double msPerFrame = 0.0;
+  /// Share of the wall time between the starts of two frames, in (0, 1):
+  /// 0.1 lets rendering slow the solver by about 10%. 0: no such limit.
+  double share = 0.0;
+  bool active() const { return msPerFrame > 0.0 || share > 0.0; }
+};
+
+/// What the time budget did in the last frame.
+struct InSituFrameReport {
+  std::uint64_t particleBudget = 0;  // the budget (or opacity-mode cap) the frame used
+  double renderMs = 0.0;             // the renderer's measured time (GPU on CUDA)
+  double solverMs = 0.0;  // wall time from the end of the previous frame to this one's start
+  double targetMs = 0.0;  // what the controller aimed at (0 without a budget)
+  /// renderMs / (solverMs + renderMs): the share of time the renderer took.
+  double share = 0.0;
+};
 
 struct InSituOptions {
   BackendKind backend = BackendKind::Auto;
@@ -77,7 +103,15 @@ class InSituContext {
   /// (which an update may change), else the TF's own range.
   enum class TfRange { Fixed, Field };
   void setTransferFunction(const TransferFunction& tf, TfRange range = TfRange::Fixed);
+  /// The settings' particleBudget is the most the time budget may choose.
   void setSettings(const RenderSettings& settings);
+  /// Sizes each frame's particle budget (paper mode) or cap (opacity mode)
+  /// from the measured time of the frames before, damped, so that frames
+  /// settle at the budget's time (see src/insitu/time_budget.hpp). Throws
+  /// InvalidArgumentError for a negative, non-finite or >= 1 share, or both
+  /// limits set. With progressive frames, a budget change restarts the run.
+  void setTimeBudget(const TimeBudget& budget);
+  const InSituFrameReport& report() const { return report_; }
   const RenderSettings& settings() const { return settings_; }
 
   /// Renders a frame of the selected field. Throws InvalidArgumentError when
@@ -111,6 +145,10 @@ class InSituContext {
   TfRange tfRange_ = TfRange::Field;
   RenderSettings settings_;
   std::int64_t pendingConverted_ = 0;  // bytes converted since the last frame
+  TimeBudget timeBudget_;
+  std::unique_ptr<detail::TimeBudgetController> controller_;
+  InSituFrameReport report_;
+  std::optional<std::chrono::steady_clock::time_point> lastFrameEnd_;
 };
 
 }  // namespace pbvr

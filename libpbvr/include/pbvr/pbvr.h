@@ -118,6 +118,13 @@ pbvr_status pbvr_set_camera(pbvr_context ctx, const double eye[3], const double 
 pbvr_status pbvr_set_transfer_function(pbvr_context ctx, const float* rgba, int32_t entries,
                                        float range_min, float range_max);
 
+/* Lets the renderer take at most ms_per_frame milliseconds a frame, or the
+ * share (in (0, 1)) of the wall time between frames: a damped controller
+ * sizes each frame's particle budget from the frames before (never above the
+ * budget set with pbvr_set_particle_budget) and settles within about 10
+ * frames. Both 0: off. GPU time on CUDA, wall time on the CPU. */
+pbvr_status pbvr_set_time_budget(pbvr_context ctx, double ms_per_frame, double share);
+
 /* Renders a frame of the selected field (synchronous). */
 pbvr_status pbvr_render(pbvr_context ctx);
 /* The last image: width * height RGBA floats, row 0 at the top, into rgba
@@ -136,6 +143,13 @@ typedef struct pbvr_frame_stats {
   uint64_t bytes_converted;  /* shared arrays converted since the last frame */
   double total_ms;
   int32_t frames_averaged; /* 1, or the progressive run's length */
+  double gpu_ms;           /* the frame's GPU time (CUDA events); 0 on the CPU */
+  /* The time budget (pbvr_set_time_budget): */
+  uint64_t particle_budget; /* the budget (or opacity-mode cap) the frame used */
+  double render_ms;         /* the renderer's time: gpu_ms on CUDA, total_ms on the CPU */
+  double solver_ms;         /* wall time from the previous frame's end to this one's start */
+  double target_ms;         /* what the controller aimed at; 0 without a budget */
+  double share;             /* render_ms / (solver_ms + render_ms) */
 } pbvr_frame_stats;
 
 pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats);

@@ -42,6 +42,9 @@ struct FrameStats {
   /// before (layouts the kernels cannot read in place; Scene::bytesConverted).
   /// Set by the in-situ context; Renderer::render leaves it 0.
   std::uint64_t bytesConverted = 0;
+  /// CUDA backend: the frame's GPU time, from events at its start and end in
+  /// its stream (0 on the CPU).
+  double gpuMs = 0.0;
   /// Milliseconds per stage, in pipeline order (stage names are backend specific).
   std::vector<std::pair<std::string, double>> stageMs;
   double totalMs = 0.0;

@@ -101,10 +101,12 @@ class CudaBackend final : public Backend {
       stages.end("gaussian");
     }
     stages.end("download", download(plan));
+    stages.finish();
     PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_.get()));
     frameCompleted(plan, inputs, held, written, counter, scene.cellCount());
     const double hostCopyMs = deliverImage(plan, frame);
     stages.report(frame.stats.stageMs);
+    frame.stats.gpuMs = stages.gpuMs();
     if (plan.imageOnHost && plan.stageTimes)
       frame.stats.stageMs.emplace_back("host_copy", hostCopyMs);  // pinned -> image
     reportTotals(plan, held, frame.stats);

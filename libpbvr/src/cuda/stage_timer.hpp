@@ -23,13 +23,14 @@ using StageEvents = std::array<CudaEvent, kStageEvents>;
 /// nothing ends at the one before and reports 0 ms, so that every frame
 /// lists the same stages without paying for events that time nothing (a
 /// short frame's host issues them while the GPU waits). Untimed frames
-/// record none and report none.
+/// record two events, the frame's start and end, and report no stages; both
+/// report the frame's GPU time (gpuMs), which the in-situ time budget uses.
 class StageTimer {
  public:
   /// Records the frame's start in `stream` (when timed).
   StageTimer(bool timed, const StageEvents& events, cudaStream_t stream)
       : timed_(timed), events_(events), stream_(stream) {
-    if (timed_) markEnd(true);
+    markEnd(true);
   }
 
   /// Ends `stage`, with an event of its own when it enqueued work.
@@ -37,6 +38,20 @@ class StageTimer {
     if (!timed_) return;
     names_.push_back(stage);
     markEnd(enqueued);
+  }
+
+  /// After the frame's last stage (an untimed frame's end event).
+  void finish() {
+    if (!timed_) markEnd(true);
+  }
+
+  /// Once the stream has synchronized: the frame's GPU milliseconds, from
+  /// its start to its last recorded event.
+  double gpuMs() const {
+    float ms = 0.0f;
+    if (recorded_ > 1)
+      PBVR_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[0].get(), events_[recorded_ - 1].get()));
+    return ms;
   }
 
   /// Once the stream has synchronized: appends each stage's milliseconds.

@@ -284,6 +284,12 @@ pbvr_status pbvr_set_transfer_function(pbvr_context ctx, const float* rgba, int3
   });
 }
 
+pbvr_status pbvr_set_time_budget(pbvr_context ctx, double ms_per_frame, double share) {
+  return onContext(ctx, "pbvr_set_time_budget", [&](InSituContext& context) {
+    context.setTimeBudget({ms_per_frame, share});
+  });
+}
+
 pbvr_status pbvr_render(pbvr_context ctx) {
   return onContext(ctx, "pbvr_render", [&](InSituContext& context) { context.render(); });
 }
@@ -331,6 +337,13 @@ pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats) {
     stats->bytes_converted = s.bytesConverted;
     stats->total_ms = s.totalMs;
     stats->frames_averaged = context.frameCount();
+    stats->gpu_ms = s.gpuMs;
+    const pbvr::InSituFrameReport& report = context.report();
+    stats->particle_budget = report.particleBudget;
+    stats->render_ms = report.renderMs;
+    stats->solver_ms = report.solverMs;
+    stats->target_ms = report.targetMs;
+    stats->share = report.share;
   });
 }
 

@@ -1,13 +1,20 @@
 #include "pbvr/insitu.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "backend.hpp"
+#include "insitu/time_budget.hpp"
 #include "mesh_analysis.hpp"
 #include "pbvr/error.hpp"
 
 namespace pbvr {
+namespace {
+// The time budget never asks for fewer particles (a frame of almost none is
+// of no use, and its time is the frame's fixed cost).
+constexpr std::uint64_t kMinimumTimedBudget = 10'000;
+}  // namespace
 
 InSituContext::InSituContext(const InSituOptions& options) : renderer_(options.backend) {
   if (options.progressive) progressive_.emplace(renderer_.backend());
@@ -99,6 +106,26 @@ void InSituContext::setTransferFunction(const TransferFunction& tf, TfRange rang
 void InSituContext::setSettings(const RenderSettings& settings) {
   settings.validate();
   settings_ = settings;
+  if (controller_) controller_->setMaximum(settings.particleBudget);
+}
+
+void InSituContext::setTimeBudget(const TimeBudget& budget) {
+  if (!std::isfinite(budget.msPerFrame) || budget.msPerFrame < 0.0)
+    throw InvalidArgumentError("time budget: msPerFrame " + std::to_string(budget.msPerFrame) +
+                               " must be finite and >= 0");
+  if (!std::isfinite(budget.share) || budget.share < 0.0 || budget.share >= 1.0)
+    throw InvalidArgumentError("time budget: share " + std::to_string(budget.share) +
+                               " must be in [0, 1)");
+  if (budget.msPerFrame > 0.0 && budget.share > 0.0)
+    throw InvalidArgumentError("time budget: set msPerFrame or share, not both");
+  timeBudget_ = budget;
+  if (!budget.active()) {
+    controller_.reset();
+  } else if (!controller_) {
+    // The user's budget is the most the controller asks for; it starts there.
+    controller_ = std::make_unique<detail::TimeBudgetController>(settings_.particleBudget,
+                                                                 kMinimumTimedBudget);
+  }
 }
 
 const Image& InSituContext::render() {
@@ -112,12 +139,32 @@ const Image& InSituContext::render() {
   }
   const Camera camera = camera_.value_or(
       Camera::frame(scene_->bounds(), static_cast<double>(settings_.width) / settings_.height));
+  const auto start = std::chrono::steady_clock::now();
+  const double solverMs =
+      lastFrameEnd_ ? std::chrono::duration<double, std::milli>(start - *lastFrameEnd_).count()
+                    : 0.0;
+  RenderSettings settings = settings_;
+  if (controller_) settings.particleBudget = controller_->budget();
   if (progressive_) {
-    progressive_->renderNext(*scene_, tf, camera, settings_);
+    progressive_->renderNext(*scene_, tf, camera, settings);
     stats_ = progressive_->lastStats();
   } else {
-    renderer_.render(*scene_, tf, camera, settings_, frame_);
+    renderer_.render(*scene_, tf, camera, settings, frame_);
     stats_ = frame_.stats;
+  }
+  lastFrameEnd_ = std::chrono::steady_clock::now();
+  report_ = {};
+  report_.particleBudget = settings.particleBudget;
+  report_.renderMs = stats_.gpuMs > 0.0 ? stats_.gpuMs : stats_.totalMs;
+  report_.solverMs = solverMs;
+  report_.share = solverMs > 0.0 ? report_.renderMs / (solverMs + report_.renderMs) : 0.0;
+  if (controller_) {
+    // Share: render / (solver + render) = s  <=>  render = s / (1 - s) * solver.
+    // (No target before the solver's first interval is known.)
+    report_.targetMs = timeBudget_.msPerFrame > 0.0
+                           ? timeBudget_.msPerFrame
+                           : timeBudget_.share / (1.0 - timeBudget_.share) * solverMs;
+    controller_->update(report_.renderMs, report_.targetMs);
   }
   stats_.bytesConverted = static_cast<std::uint64_t>(pendingConverted_);
   pendingConverted_ = 0;
