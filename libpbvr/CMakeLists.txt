@@ -64,7 +64,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 if(PBVR_WITH_CUDA)
-  target_sources(pbvr PRIVATE src/cuda/cuda_backend.cu)
+  target_sources(pbvr PRIVATE src/cuda/cuda_backend.cu src/cuda/device_scene.cu)
   # --fmad=false: the per-particle arithmetic is written once for both
   # backends; without fused multiply-adds the GPU rounds exactly as the CPU
   # does, so both backends generate the same particles (tested).
@@ -73,5 +73,5 @@ if(PBVR_WITH_CUDA)
   set_target_properties(pbvr PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
   target_link_libraries(pbvr PUBLIC CUDA::cudart_static)
 else()
-  target_sources(pbvr PRIVATE src/cuda/cuda_backend_absent.cpp)
+  target_sources(pbvr PRIVATE src/cuda/cuda_backend_absent.cpp src/device_scene_absent.cpp)
 endif()

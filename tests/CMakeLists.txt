@@ -42,6 +42,11 @@ target_include_directories(pbvr_tests PRIVATE
 target_compile_definitions(pbvr_tests PRIVATE PBVR_TEST_DATA_DIR="${PBVR_TEST_DATA_DIR}")
 find_package(ZLIB REQUIRED)  # only to check the PNG writer's deflate stream
 target_link_libraries(pbvr_tests PRIVATE pbvr GTest::gtest GTest::gtest_main ZLIB::ZLIB)
+if(PBVR_WITH_CUDA)
+  # Device memory from the test itself (cudaMalloc): the CUDA runtime's API.
+  target_sources(pbvr_tests PRIVATE test_insitu_device.cpp)
+  target_link_libraries(pbvr_tests PRIVATE CUDA::cudart_static)
+endif()
 gtest_discover_tests(pbvr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # tools/common (the programs' command line and stats JSON): its own binary, so

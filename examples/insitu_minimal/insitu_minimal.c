@@ -4,15 +4,21 @@
  * Laplacian over the tets' edges) and renders it every K steps. The mesh and
  * the field are shared once, in place (float32 arrays and int32 tets: no
  * copy); after each solver step that is rendered, pbvr_update_field tells pbvr
- * the values changed. Usage: insitu_minimal [STEPS [K [OUT.png]]]
- * (defaults 200, 20, no PNG). Prints the solver's and the renderer's times.
- * The renderer runs on the GPU when one is present (PBVR_BACKEND_AUTO). */
+ * the values changed.
+ *
+ * Usage: insitu_minimal [--steps N] [--every K] [--png FILE] [--share S] [--cpu]
+ * (defaults 200 steps, a frame every 20, no PNG, no time budget). With a GPU
+ * (and a CUDA build) the solver's step runs as CUDA kernels on arrays in GPU
+ * memory, which pbvr reads in place; --cpu keeps both on the CPU. --share S
+ * gives the renderer a time budget of S (0 < S < 1) of the wall time.
+ * Prints the solver's and the renderer's times and exits 0. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "pbvr/pbvr.h"
+#include "solver_gpu.h"
 
 #define N 33 /* points per axis */
 
@@ -33,7 +39,9 @@ static double seconds(void) {
 int main(int argc, char** argv) {
   static const int cut[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7},
                                 {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
-  const int steps = argc > 1 ? atoi(argv[1]) : 200, every = argc > 2 ? atoi(argv[2]) : 20;
+  int steps = 200, every = 20, forceCpu = 0, gpu = 0, arg;
+  const char* png = NULL;
+  double share = 0.0;
   const int points = N * N * N, cells = 6 * (N - 1) * (N - 1) * (N - 1);
   float *x = malloc(sizeof(float) * points), *y = malloc(sizeof(float) * points);
   float *z = malloc(sizeof(float) * points), *t = malloc(sizeof(float) * points);
@@ -44,8 +52,28 @@ int main(int argc, char** argv) {
   double solverSeconds = 0.0, updateSeconds = 0.0, renderSeconds = 0.0;
   int i, j, k, c = 0, step, frames = 0;
   char backend[16];
-  if (!x || !y || !z || !t || !dt || !tets || steps < 1 || every < 1) {
-    fprintf(stderr, "usage: insitu_minimal [STEPS >= 1 [K >= 1 [OUT.png]]]\n");
+  for (arg = 1; arg < argc; ++arg) {
+    const char* next = arg + 1 < argc ? argv[arg + 1] : NULL;
+    if (strcmp(argv[arg], "--cpu") == 0) {
+      forceCpu = 1;
+    } else if (next && strcmp(argv[arg], "--steps") == 0) {
+      steps = atoi(next), ++arg;
+    } else if (next && strcmp(argv[arg], "--every") == 0) {
+      every = atoi(next), ++arg;
+    } else if (next && strcmp(argv[arg], "--png") == 0) {
+      png = next, ++arg;
+    } else if (next && strcmp(argv[arg], "--share") == 0) {
+      share = atof(next), ++arg;
+    } else {
+      steps = 0; /* unknown: the usage line */
+      break;
+    }
+  }
+  if (!x || !y || !z || !t || !dt || !tets || steps < 1 || every < 1 || share < 0.0 ||
+      share >= 1.0) {
+    fprintf(stderr,
+            "usage: insitu_minimal [--steps N >= 1] [--every K >= 1] [--png FILE] "
+            "[--share S in [0, 1)] [--cpu]\n");
     return 2;
   }
   /* The mesh: a unit cube of (N-1)^3 cells, 6 tets each; a hot spot at a corner. */
@@ -68,24 +96,42 @@ int main(int argc, char** argv) {
           for (v = 0; v < 4; ++v) tets[4 * c + v] = corner[cut[s][v]];
       }
 
-  if (pbvr_context_create(PBVR_BACKEND_AUTO, 0, &ctx) != PBVR_STATUS_OK) {
+  if (pbvr_context_create(forceCpu ? PBVR_BACKEND_CPU : PBVR_BACKEND_AUTO, 0, &ctx) !=
+      PBVR_STATUS_OK) {
     fprintf(stderr, "insitu_minimal: %s\n", pbvr_error_message(ctx));
     return 1;
   }
   {
-    const pbvr_array ax = {x, PBVR_TYPE_FLOAT32, points, 0}, ay = {y, PBVR_TYPE_FLOAT32, points, 0};
-    const pbvr_array az = {z, PBVR_TYPE_FLOAT32, points, 0}, at = {t, PBVR_TYPE_FLOAT32, points, 0};
-    const pbvr_array ai = {tets, PBVR_TYPE_INT32, 4 * (int64_t)cells, 0};
     const double eye[3] = {2.2, 1.6, 2.6}, target[3] = {0.5, 0.5, 0.5}, up[3] = {0, 1, 0};
+    pbvr_array ax = {x, PBVR_TYPE_FLOAT32, points, 0}, ay = {y, PBVR_TYPE_FLOAT32, points, 0};
+    pbvr_array az = {z, PBVR_TYPE_FLOAT32, points, 0}, at = {t, PBVR_TYPE_FLOAT32, points, 0};
+    pbvr_array ai = {tets, PBVR_TYPE_INT32, 4 * (int64_t)cells, 0};
+    TRY(pbvr_backend_name(ctx, backend, sizeof backend));
+    /* The solver on the GPU when pbvr renders there: the arrays it shares are
+     * then the solver's device arrays, read where they are. */
+    gpu = strcmp(backend, "cuda") == 0 && solver_gpu_available() &&
+          solver_gpu_init(x, y, z, t, tets, points, cells);
+    if (gpu) {
+      ax.data = solver_gpu_x();
+      ay.data = solver_gpu_y();
+      az.data = solver_gpu_z();
+      at.data = solver_gpu_field();
+      ai.data = solver_gpu_tets();
+    }
     TRY(pbvr_share_mesh(ctx, &ax, &ay, &az, &ai, cells));
     TRY(pbvr_share_field(ctx, "temperature", &at));
     TRY(pbvr_set_image_size(ctx, 640, 480));
     TRY(pbvr_set_particle_budget(ctx, 2e6));
     TRY(pbvr_set_camera(ctx, eye, target, up, 30.0));
-    TRY(pbvr_backend_name(ctx, backend, sizeof backend));
+    TRY(pbvr_set_time_budget(ctx, 0.0, share));
   }
   for (step = 1; step <= steps; ++step) {
     const double start = seconds();
+    if (gpu) {
+      solver_gpu_step();
+      solverSeconds += seconds() - start;
+      goto stepped;
+    }
     memset(dt, 0, sizeof(float) * points);
     for (c = 0; c < cells; ++c) /* each edge of each tet exchanges heat */
       for (i = 0; i < 4; ++i)
@@ -97,6 +143,7 @@ int main(int argc, char** argv) {
         }
     for (i = 0; i < points; ++i) t[i] += dt[i];
     solverSeconds += seconds() - start;
+  stepped:
     if (step % every == 0) {
       const double updateStart = seconds();
       double frameStart;
@@ -109,8 +156,10 @@ int main(int argc, char** argv) {
     }
   }
   TRY(pbvr_get_frame_stats(ctx, &stats));
-  printf("insitu_minimal: %d tets, %d steps, a frame every %d (%d frames) on %s\n", cells, steps,
-         every, frames, backend);
+  printf(
+      "insitu_minimal: %d tets, %d steps, a frame every %d (%d frames); solver on the %s, "
+      "pbvr on %s\n",
+      cells, steps, every, frames, gpu ? "GPU" : "CPU", backend);
   printf("  solver step        %8.3f ms\n", 1e3 * solverSeconds / steps);
   printf("  pbvr_update_field  %8.3f ms\n", frames ? 1e3 * updateSeconds / frames : 0.0);
   printf("  pbvr_render        %8.3f ms\n", frames ? 1e3 * renderSeconds / frames : 0.0);
@@ -121,7 +170,12 @@ int main(int argc, char** argv) {
       "downloaded %llu\n",
       (unsigned long long)stats.particles_projected, (unsigned long long)stats.bytes_converted,
       (unsigned long long)stats.bytes_uploaded, (unsigned long long)stats.bytes_downloaded);
-  if (argc > 3) TRY(pbvr_write_png(ctx, argv[3]));
+  if (share > 0.0)
+    printf("  time budget %.0f%%: particle budget %llu, render %.3f ms, achieved share %.1f%%\n",
+           100.0 * share, (unsigned long long)stats.particle_budget, stats.render_ms,
+           100.0 * stats.share);
+  if (png) TRY(pbvr_write_png(ctx, png));
+  if (gpu) solver_gpu_free();
   pbvr_context_destroy(ctx);
   free(x);
   free(y);

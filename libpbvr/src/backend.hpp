@@ -71,8 +71,11 @@ std::unique_ptr<Backend> makeCudaBackend();
 int cudaDeviceCount();
 /// Where `pointer` points, as cudaPointerGetAttributes tells (host memory,
 /// pinned or not, is Host; managed memory is Device). Host without CUDA.
+/// `device` (when not null) receives the CUDA device of device memory.
 enum class PointerMemory { Host, Device };
-PointerMemory pointerMemory(const void* pointer);
+PointerMemory pointerMemory(const void* pointer, int* device = nullptr);
+/// The calling thread's current CUDA device (0 without CUDA).
+int currentCudaDevice();
 /// Copies `count` pixels from GPU memory (throws BackendUnavailableError without CUDA).
 void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host);
 

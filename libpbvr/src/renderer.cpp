@@ -81,6 +81,9 @@ Frame Renderer::render(const Scene& scene, const TransferFunction& tf, const Cam
 void Renderer::render(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                       const RenderSettings& settings, Frame& frame) {
   const auto start = std::chrono::steady_clock::now();
+  if (scene.onDevice() && backend_->kind() != BackendKind::Cuda)
+    throw InvalidArgumentError(
+        "the scene's arrays are in GPU memory: render it on the CUDA backend");
   detail::FramePlan plan = detail::makeFramePlan(scene, tf, camera, settings);
   // The CPU backend's memory is the host's.
   plan.imageOnHost =

@@ -74,6 +74,7 @@ void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneA
       [&] {
         built->check = detail::analyzeMesh(mesh, fieldName, &built->cellVolume);
         built->pointCount = points;
+        built->cellCount = mesh.tets.cellCount;
         bytesConverted_ += floats(mesh.points.x, arrays, built->px, built->ownX);
         bytesConverted_ += floats(mesh.points.y, arrays, built->py, built->ownY);
         bytesConverted_ += floats(mesh.points.z, arrays, built->pz, built->ownZ);
@@ -111,6 +112,10 @@ void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneA
 }
 
 Scene::Scene(const Scene& mesh, const FieldView& field, SceneArrays arrays) : mesh_(mesh.mesh_) {
+  if (mesh_->onDevice)
+    throw InvalidArgumentError(
+        "a field update of a scene in GPU memory takes device arrays "
+        "(InSituContext::shareField)");
   detail::checkField(field, mesh_->pointCount);
   takeField(field, arrays);
 }

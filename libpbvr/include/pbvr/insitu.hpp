@@ -19,8 +19,11 @@
 //
 // Frames are synchronous: render() returns when the image is complete.
 //
-// Host memory only, in this version: a pointer that CUDA reports as device
-// (or managed) memory throws UnsupportedError naming the array.
+// Host or GPU memory: arrays CUDA reports as device (or managed) memory of
+// the current device are read on the GPU, where they are, by a context on the
+// CUDA backend: validation, volumes, bounds and the field's range run as
+// kernels, and frames upload nothing (bytesUploaded 0). A mesh's arrays and
+// its fields must all be in one memory.
 #pragma once
 
 #include <chrono>
@@ -130,7 +133,10 @@ class InSituContext {
   };
   SharedField& field(std::string_view name);
   void rebuildScene();
-  void checkHostMemory(const void* pointer, const std::string& what) const;
+  /// True for GPU memory of the context's device; throws for GPU memory the
+  /// context cannot read (CPU backend, another device).
+  bool inGpuMemory(const void* pointer, const std::string& what) const;
+  Scene withField(const FieldView& field) const;
 
   Renderer renderer_;
   std::optional<ProgressiveRenderer> progressive_;

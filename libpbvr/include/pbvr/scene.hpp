@@ -36,6 +36,10 @@ namespace pbvr {
 
 enum class SceneArrays { Copy, Borrow };
 
+namespace detail {
+class DeviceSceneBuilder;
+}
+
 class Scene {
  public:
   /// `fieldName` empty: the mesh's first field. Throws InvalidMeshError (see
@@ -56,7 +60,7 @@ class Scene {
   /// InvalidMeshError for a bad field; `mesh` is unchanged either way.
   Scene(const Scene& mesh, const FieldView& field, SceneArrays arrays = SceneArrays::Copy);
 
-  std::int64_t cellCount() const { return static_cast<std::int64_t>(mesh_->cellVolume.size()); }
+  std::int64_t cellCount() const { return mesh_->cellCount; }
   std::int64_t pointCount() const { return mesh_->pointCount; }
   const MeshCheck& check() const { return mesh_->check; }
   const std::string& fieldName() const { return field_->name; }
@@ -74,7 +78,14 @@ class Scene {
   /// mesh's share is counted by the Scene that built the mesh, not by updates).
   std::int64_t bytesConverted() const { return bytesConverted_; }
 
-  // Flat arrays the backends consume (host memory).
+  /// True for a Scene of arrays in GPU memory (the in-situ context builds
+  /// them, with kernels, from a solver's device arrays): px() .. scalar() and
+  /// deviceCellVolume() are device pointers, cellVolume() is empty, and only
+  /// the CUDA backend renders it (the others throw InvalidArgumentError).
+  bool onDevice() const { return mesh_->onDevice; }
+  const double* deviceCellVolume() const { return mesh_->deviceVolume; }
+
+  // Flat arrays the backends consume (host memory unless onDevice()).
   std::span<const float> px() const { return mesh_->px; }
   std::span<const float> py() const { return mesh_->py; }
   std::span<const float> pz() const { return mesh_->pz; }
@@ -84,8 +95,15 @@ class Scene {
   const std::vector<double>& cellVolume() const { return mesh_->cellVolume; }
 
  private:
+  friend class detail::DeviceSceneBuilder;
+  Scene() = default;  // for DeviceSceneBuilder
+
   struct Mesh {
     std::int64_t pointCount = 0;
+    std::int64_t cellCount = 0;
+    bool onDevice = false;
+    const double* deviceVolume = nullptr;
+    std::shared_ptr<void> deviceStorage;  // owns device arrays the spans may point to
     std::span<const float> px, py, pz;
     std::span<const std::int32_t> tets;
     std::vector<float> ownX, ownY, ownZ;  // where px.. point, unless borrowed
@@ -101,6 +119,7 @@ class Scene {
     std::string name;
     std::span<const float> values;
     std::vector<float> own;  // where values point, unless borrowed
+    std::shared_ptr<void> deviceStorage;
     float min = 0.0f, max = 0.0f;
   };
 

@@ -74,7 +74,10 @@ class CudaBackend final : public Backend {
     const bool upload = scene.id() != uploadedScene_;
     reserveAll(scene, plan, upload);
     StageTimer stages(plan.stageTimes, events_, stream_.get());
-    if (upload) {
+    if (upload && scene.onDevice()) {
+      bindDeviceScene(scene);
+      stages.end("upload");
+    } else if (upload) {
       uploadScene(scene);
       stages.end("upload");
     }
@@ -209,9 +212,10 @@ class CudaBackend final : public Backend {
                          (plan.gaussian ? unfiltered_.growthBytes(pixels) : 0) +
                          (plan.classification == kPre ? vertexColor_.growthBytes(points) : 0) +
                          tf_.growthBytes(plan.tfTable->size()) + cellBound_.growthBytes(cells);
-    if (upload)
-      needed += 4 * sizeof(float) * points + packed_.growthBytes(points) +
-                4 * sizeof(std::int32_t) * cells + sizeof(double) * cells;
+    if (upload) needed += packed_.growthBytes(points);
+    if (upload && !scene.onDevice())
+      needed +=
+          4 * sizeof(float) * points + 4 * sizeof(std::int32_t) * cells + sizeof(double) * cells;
     return needed;
   }
 
@@ -247,8 +251,25 @@ class CudaBackend final : public Backend {
       uploadedMesh_ = scene.meshId();
     }
     copyToDevice(scalar_, scene.scalar());
-    packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(
-        px_.data(), py_.data(), pz_.data(), scalar_.data(), points, packed_.data());
+    in_ = {px_.data(), py_.data(), pz_.data(), tets_.data(), scalar_.data(), volume_.data()};
+    packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(in_.px, in_.py, in_.pz, in_.scalar,
+                                                                points, packed_.data());
+    PBVR_CUDA_CHECK(cudaGetLastError());
+    uploadedScene_ = scene.id();
+  }
+
+  /// A scene in GPU memory (the in-situ context's): its arrays are read
+  /// where they are; only the points are packed for the cells' loads (a
+  /// device-side pass, no copy between host and device).
+  void bindDeviceScene(const Scene& scene) {
+    const std::int64_t points = scene.pointCount();
+    cache_.invalidate();
+    uploadedScene_ = 0;
+    uploadedMesh_ = 0;  // the own mesh buffers no longer match in_
+    in_ = {scene.px().data(),   scene.py().data(),     scene.pz().data(),
+           scene.tets().data(), scene.scalar().data(), scene.deviceCellVolume()};
+    packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(in_.px, in_.py, in_.pz, in_.scalar,
+                                                                points, packed_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     uploadedScene_ = scene.id();
   }
@@ -266,15 +287,15 @@ class CudaBackend final : public Backend {
 
   /// Pre-classification: the vertices' colours.
   void classify(const TfView& tf, std::int64_t points) {
-    classifyKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(tf, scalar_.data(), points,
+    classifyKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(tf, in_.scalar, points,
                                                                     vertexColor_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
   }
 
   SceneView sceneView(std::int64_t cells) const {
-    const SceneView view{px_.data(),        py_.data(),     pz_.data(),
-                         tets_.data(),      scalar_.data(), vertexColor_.data(),
-                         cellBound_.data(), cells,          packed_.data()};
+    const SceneView view{
+        in_.px, in_.py,        in_.pz, in_.tets, in_.scalar, vertexColor_.data(), cellBound_.data(),
+        cells,  packed_.data()};
     return view;
   }
 
@@ -321,7 +342,7 @@ class CudaBackend final : public Backend {
     PBVR_CUDA_CHECK(cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long),
                                     stream_.get()));
     boundKernel<<<blocksFor(view.cellCount), kBlock, 0, stream_.get()>>>(
-        view, particleFrame, volume_.data(), plan.candidatesPerBoundVolume, cellBound_.data(),
+        view, particleFrame, in_.volume, plan.candidatesPerBoundVolume, cellBound_.data(),
         totals_.data() + kBoundSum);
     PBVR_CUDA_CHECK(cudaGetLastError());
   }
@@ -333,11 +354,11 @@ class CudaBackend final : public Backend {
     PBVR_CUDA_CHECK(cub::DeviceSelect::If(
         selectTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
         liveCells_.data(), totals_.data() + kLiveCount, cells,
-        HasMean{volume_.data(), cellBound_.data(), plan.candidatesPerBoundVolume}, stream_.get()));
+        HasMean{in_.volume, cellBound_.data(), plan.candidatesPerBoundVolume}, stream_.get()));
     liveMeansKernel<<<blocksFor(cells), kBlock, 0, stream_.get()>>>(
-        plan.density, liveCells_.data(), totals_.data() + kLiveCount, volume_.data(),
-        cellBound_.data(), plan.candidatesPerBoundVolume, totals_.data() + kBoundSum,
-        plan.particleBudget, liveMeans_.data());
+        plan.density, liveCells_.data(), totals_.data() + kLiveCount, in_.volume, cellBound_.data(),
+        plan.candidatesPerBoundVolume, totals_.data() + kBoundSum, plan.particleBudget,
+        liveMeans_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
   }
 
@@ -521,6 +542,13 @@ class CudaBackend final : public Backend {
   std::uint64_t uploadedMesh_ = 0;   // the meshId whose arrays px_ .. volume_ hold
   std::uint64_t bytesUploaded_ = 0;  // by the frame in progress
   DeviceBuffer<float> px_, py_, pz_, scalar_;
+  // What the kernels read: the buffers above (uploaded) or a device scene's arrays.
+  struct Inputs {
+    const float *px = nullptr, *py = nullptr, *pz = nullptr;
+    const std::int32_t* tets = nullptr;
+    const float* scalar = nullptr;
+    const double* volume = nullptr;
+  } in_;
   DeviceBuffer<std::int32_t> tets_;
   DeviceBuffer<double> volume_, cellBound_;
   DeviceBuffer<Rgba> tf_, vertexColor_, image_, unfiltered_;
@@ -565,16 +593,23 @@ int cudaDeviceCount() {
   return count;
 }
 
-PointerMemory pointerMemory(const void* pointer) {
+PointerMemory pointerMemory(const void* pointer, int* device) {
   if (pointer == nullptr || cudaDeviceCount() <= 0) return PointerMemory::Host;
   cudaPointerAttributes attributes{};
   if (cudaPointerGetAttributes(&attributes, pointer) != cudaSuccess) {
     cudaGetLastError();  // memory CUDA does not know: host
     return PointerMemory::Host;
   }
+  if (device != nullptr) *device = attributes.device;
   return attributes.type == cudaMemoryTypeDevice || attributes.type == cudaMemoryTypeManaged
              ? PointerMemory::Device
              : PointerMemory::Host;
+}
+
+int currentCudaDevice() {
+  int device = 0;
+  PBVR_CUDA_CHECK(cudaGetDevice(&device));
+  return device;
 }
 
 void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host) {

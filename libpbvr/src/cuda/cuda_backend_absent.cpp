@@ -8,8 +8,12 @@ int cudaDeviceCount() {
   return 0;
 }
 
-PointerMemory pointerMemory(const void*) {
+PointerMemory pointerMemory(const void*, int*) {
   return PointerMemory::Host;
+}
+
+int currentCudaDevice() {
+  return 0;
 }
 
 void copyFromDevice(const Rgba*, std::size_t, Rgba*) {

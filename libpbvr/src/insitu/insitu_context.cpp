@@ -5,6 +5,7 @@
 #include <string>
 
 #include "backend.hpp"
+#include "device_scene.hpp"
 #include "insitu/time_budget.hpp"
 #include "mesh_analysis.hpp"
 #include "pbvr/error.hpp"
@@ -26,25 +27,44 @@ BackendKind InSituContext::backend() const {
   return renderer_.backend();
 }
 
-void InSituContext::checkHostMemory(const void* pointer, const std::string& what) const {
-  if (detail::pointerMemory(pointer) == detail::PointerMemory::Device)
-    throw UnsupportedError(what +
-                           " is in GPU memory: this version of the in-situ API reads host memory "
-                           "only; share a host copy");
+bool InSituContext::inGpuMemory(const void* pointer, const std::string& what) const {
+  int device = 0;
+  if (detail::pointerMemory(pointer, &device) != detail::PointerMemory::Device) return false;
+  if (renderer_.backend() != BackendKind::Cuda)
+    throw UnsupportedError(what + " is in GPU memory, but this context renders on the " +
+                           std::string(backendName(renderer_.backend())) +
+                           ": create it with the CUDA backend, or share host memory");
+  if (const int current = detail::currentCudaDevice(); device != current)
+    throw InvalidArgumentError(what + " is in the memory of CUDA device " + std::to_string(device) +
+                               ", but the context renders on device " + std::to_string(current));
+  return true;
 }
 
 void InSituContext::shareMesh(const PointsView& points, const TetsView& tets) {
-  checkHostMemory(points.x.data, "the x coordinates");
-  checkHostMemory(points.y.data, "the y coordinates");
-  checkHostMemory(points.z.data, "the z coordinates");
-  checkHostMemory(tets.data, "the tets");
-  Scene mesh(points, tets, SceneArrays::Borrow);
+  const bool device = inGpuMemory(points.x.data, "the x coordinates");
+  if (inGpuMemory(points.y.data, "the y coordinates") != device ||
+      inGpuMemory(points.z.data, "the z coordinates") != device ||
+      inGpuMemory(tets.data, "the tets") != device)
+    throw InvalidArgumentError(
+        "the mesh's arrays are partly in host and partly in GPU memory: share them all from one");
+  Scene mesh = device ? detail::DeviceSceneBuilder::mesh(points, tets)
+                      : Scene(points, tets, SceneArrays::Borrow);
   pendingConverted_ += mesh.bytesConverted();
   mesh_.emplace(std::move(mesh));
   fields_.clear();
   selected_.clear();
   scene_.reset();
   if (progressive_) progressive_->reset();
+}
+
+Scene InSituContext::withField(const FieldView& field) const {
+  const bool device = inGpuMemory(field.values.data, "field '" + field.name + "'");
+  if (device != mesh_->onDevice())
+    throw InvalidArgumentError("field '" + field.name + "' is in " + (device ? "GPU" : "host") +
+                               " memory, the mesh in " + (device ? "host" : "GPU") +
+                               " memory: share both from one");
+  return device ? detail::DeviceSceneBuilder::withField(*mesh_, field)
+                : Scene(*mesh_, field, SceneArrays::Borrow);
 }
 
 InSituContext::SharedField& InSituContext::field(std::string_view name) {
@@ -59,15 +79,16 @@ InSituContext::SharedField& InSituContext::field(std::string_view name) {
 void InSituContext::shareField(std::string_view name, const ArrayView& values) {
   if (!mesh_) throw InvalidArgumentError("share the mesh before its fields");
   if (name.empty()) throw InvalidArgumentError("a field needs a name");
-  checkHostMemory(values.data, "field '" + std::string(name) + "'");
   const FieldView view{std::string(name), values};
   const bool selected = selected_.empty() || selected_ == name;
   if (selected) {
     // Validates before anything changes.
-    Scene scene(*mesh_, view, SceneArrays::Borrow);
+    Scene scene = withField(view);
     pendingConverted_ += scene.bytesConverted();
     scene_.emplace(std::move(scene));
     selected_ = std::string(name);
+  } else if (mesh_->onDevice()) {
+    withField(view);  // validated on the device; converted again when selected
   } else {
     detail::checkField(view, mesh_->pointCount());
   }
@@ -87,7 +108,7 @@ void InSituContext::updateField(std::string_view name) {
 void InSituContext::selectField(std::string_view name) {
   const SharedField& shared = field(name);
   if (shared.name == selected_) return;
-  Scene scene(*mesh_, FieldView{shared.name, shared.values}, SceneArrays::Borrow);
+  Scene scene = withField(FieldView{shared.name, shared.values});
   pendingConverted_ += scene.bytesConverted();
   scene_.emplace(std::move(scene));
   selected_ = shared.name;

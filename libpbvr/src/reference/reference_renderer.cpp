@@ -265,6 +265,9 @@ Image toImage(const detail::ReferencePixels& pixels) {
 Image renderReference(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                       const RenderSettings& settings, const ReferenceSettings& reference,
                       ReferenceStats* stats) {
+  if (scene.onDevice())
+    throw InvalidArgumentError(
+        "the reference renderer reads host memory; this scene is on the GPU");
   // Pixels in double and in float; per-tile scratch and cell bins are small.
   const std::uint64_t bytes = static_cast<std::uint64_t>(settings.width) * settings.height *
                               (4 * sizeof(double) + sizeof(Rgba));

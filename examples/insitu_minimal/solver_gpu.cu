@@ -1,0 +1,87 @@
+#include <cuda_runtime.h>
+
+#include "solver_gpu.h"
+
+namespace {
+
+float *gX, *gY, *gZ, *gT, *gDt;
+int* gTets;
+int gPoints, gCells;
+
+// Each tet's six edges exchange heat: the CPU loop's step, one thread a tet.
+__global__ void exchange(const int* tets, int cells, const float* t, float* dt) {
+  const int c = blockIdx.x * blockDim.x + threadIdx.x;
+  if (c >= cells) return;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const int a = tets[4 * c + i], b = tets[4 * c + j];
+      const float flux = 0.01f * (t[b] - t[a]);
+      atomicAdd(&dt[a], flux);
+      atomicAdd(&dt[b], -flux);
+    }
+}
+
+__global__ void apply(int points, float* t, float* dt) {
+  const int p = blockIdx.x * blockDim.x + threadIdx.x;
+  if (p >= points) return;
+  t[p] += dt[p];
+  dt[p] = 0.0f;
+}
+
+bool upload(float** device, const float* host, int n) {
+  return cudaMalloc(device, sizeof(float) * n) == cudaSuccess &&
+         cudaMemcpy(*device, host, sizeof(float) * n, cudaMemcpyHostToDevice) == cudaSuccess;
+}
+
+}  // namespace
+
+extern "C" int solver_gpu_available(void) {
+  int count = 0;
+  if (cudaGetDeviceCount(&count) != cudaSuccess) {
+    cudaGetLastError();
+    return 0;
+  }
+  return count > 0;
+}
+
+extern "C" int solver_gpu_init(const float* x, const float* y, const float* z, const float* t,
+                               const int* tets, int points, int cells) {
+  gPoints = points;
+  gCells = cells;
+  return upload(&gX, x, points) && upload(&gY, y, points) && upload(&gZ, z, points) &&
+         upload(&gT, t, points) && cudaMalloc(&gDt, sizeof(float) * points) == cudaSuccess &&
+         cudaMemset(gDt, 0, sizeof(float) * points) == cudaSuccess &&
+         cudaMalloc(&gTets, sizeof(int) * 4 * cells) == cudaSuccess &&
+         cudaMemcpy(gTets, tets, sizeof(int) * 4 * cells, cudaMemcpyHostToDevice) == cudaSuccess;
+}
+
+extern "C" void solver_gpu_step(void) {
+  exchange<<<(gCells + 255) / 256, 256>>>(gTets, gCells, gT, gDt);
+  apply<<<(gPoints + 255) / 256, 256>>>(gPoints, gT, gDt);
+  cudaDeviceSynchronize();  // the step is done: pbvr may read the field
+}
+
+extern "C" const float* solver_gpu_x(void) {
+  return gX;
+}
+extern "C" const float* solver_gpu_y(void) {
+  return gY;
+}
+extern "C" const float* solver_gpu_z(void) {
+  return gZ;
+}
+extern "C" const float* solver_gpu_field(void) {
+  return gT;
+}
+extern "C" const int* solver_gpu_tets(void) {
+  return gTets;
+}
+
+extern "C" void solver_gpu_free(void) {
+  cudaFree(gX);
+  cudaFree(gY);
+  cudaFree(gZ);
+  cudaFree(gT);
+  cudaFree(gDt);
+  cudaFree(gTets);
+}
