@@ -205,6 +205,30 @@ TEST_P(InSitu, InvalidCallsChangeNothing) {
   EXPECT_TRUE(identical(context.render(), before));
 }
 
+TEST_P(InSitu, AnAsynchronousFrameGivesTheSynchronousImage) {
+  SolverArrays solver(test::spxMesh());
+  InSituContext context({.backend = GetParam()});
+  context.setSettings(smallFrame());
+  context.shareMesh(solver.pointsView(), solver.tetsView());
+  context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  const Image synchronous = context.render();
+  context.renderAsync();
+  while (!context.frameReady()) std::this_thread::yield();
+  context.waitFrame();
+  EXPECT_TRUE(identical(context.image(), synchronous));
+  EXPECT_GT(context.stats().particlesProjected, 0u);
+  // A frame in flight is finished by the next call that changes the inputs.
+  context.renderAsync();
+  solver.advance();
+  context.updateField("density");
+  const Image updated = context.render();
+  InSituContext fresh({.backend = GetParam()});
+  fresh.setSettings(smallFrame());
+  fresh.shareMesh(solver.pointsView(), solver.tetsView());
+  fresh.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  EXPECT_TRUE(identical(fresh.render(), updated));
+}
+
 // A frame's time as a renderer's: a fixed cost and a cost per particle.
 struct Plant {
   double fixedMs, msPerParticle;
@@ -311,8 +335,9 @@ TEST_P(InSitu, ATimeBudgetLowersTheParticleBudgetToMeetIt) {
   }
   const InSituFrameReport& report = context.report();
   EXPECT_GE(report.solverMs, 5.0);
-  EXPECT_NEAR(report.targetMs, report.solverMs / 3.0, 1e-9);
-  EXPECT_NEAR(report.share, report.renderMs / (report.solverMs + report.renderMs), 1e-12);
+  EXPECT_GE(report.intervalMs, report.solverMs);
+  EXPECT_NEAR(report.targetMs, 0.25 * report.intervalMs, 1e-9);
+  EXPECT_NEAR(report.share, report.renderMs / report.intervalMs, 1e-12);
   EXPECT_THROW(context.setTimeBudget({.share = 1.0}), InvalidArgumentError);
   EXPECT_THROW(context.setTimeBudget({.msPerFrame = 5.0, .share = 0.1}), InvalidArgumentError);
   EXPECT_THROW(context.setTimeBudget({.msPerFrame = -1.0}), InvalidArgumentError);

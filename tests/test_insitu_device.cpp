@@ -168,6 +168,53 @@ TEST_F(InSituDevice, AnUpdateInPlaceRendersAsAFreshContext) {
   EXPECT_TRUE(identical(fresh->render(), updated));
 }
 
+TEST_F(InSituDevice, AnAsynchronousFrameAfterTheSolversEventGivesTheSynchronousImage) {
+  const HostArrays host;
+  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
+  DeviceArray tets(host.tets);
+  auto gpu = context();
+  gpu->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
+                 TetsView::of(tets.data, host.cells()));
+  gpu->shareField("density", ArrayView::of(field.data, host.points()));
+  const Image synchronous = gpu->render();
+  // The solver's stream: some work, then the event the frame waits for.
+  cudaStream_t solver = nullptr;
+  cudaEvent_t stepDone = nullptr;
+  ASSERT_EQ(cudaStreamCreateWithFlags(&solver, cudaStreamNonBlocking), cudaSuccess);
+  ASSERT_EQ(cudaEventCreateWithFlags(&stepDone, cudaEventDisableTiming), cudaSuccess);
+  std::vector<float> scratch(1 << 22, 1.0f);
+  DeviceArray work(scratch);
+  EXPECT_EQ(cudaMemsetAsync(work.data, 0, scratch.size() * sizeof(float), solver), cudaSuccess);
+  EXPECT_EQ(cudaEventRecord(stepDone, solver), cudaSuccess);
+  gpu->renderAsync(stepDone);
+  gpu->waitFrame();
+  EXPECT_TRUE(identical(gpu->image(), synchronous));
+  EXPECT_EQ(gpu->stats().bytesUploaded, 0u);
+  cudaEventDestroy(stepDone);
+  cudaStreamDestroy(solver);
+}
+
+TEST_F(InSituDevice, ARendererOnTheSolversStreamGivesTheSameImage) {
+  const HostArrays host;
+  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
+  DeviceArray tets(host.tets);
+  auto own = context();
+  own->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
+                 TetsView::of(tets.data, host.cells()));
+  own->shareField("density", ArrayView::of(field.data, host.points()));
+  cudaStream_t solver = nullptr;
+  ASSERT_EQ(cudaStreamCreate(&solver), cudaSuccess);
+  {
+    InSituContext onSolver({.backend = BackendKind::Cuda, .cudaStream = solver});
+    onSolver.setSettings(settings());
+    onSolver.shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
+                       TetsView::of(tets.data, host.cells()));
+    onSolver.shareField("density", ArrayView::of(field.data, host.points()));
+    EXPECT_TRUE(identical(onSolver.render(), own->render()));
+  }
+  cudaStreamDestroy(solver);
+}
+
 TEST_F(InSituDevice, BadDeviceInputIsAClearErrorAndChangesNothing) {
   HostArrays host;
   DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);

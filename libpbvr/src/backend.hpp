@@ -52,12 +52,27 @@ struct FramePlan {
   }
 };
 
+/// What an asynchronous frame waits for before it starts on the GPU.
+struct FrameOrder {
+  void* waitEvent = nullptr;  // a cudaEvent_t the caller recorded, or null
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
   virtual BackendKind kind() const = 0;
   /// Renders into frame.image and fills the stage timings and particle counts.
   virtual void render(const Scene& scene, const FramePlan& plan, Frame& frame) = 0;
+  /// An asynchronous frame: begin() enqueues it (the CUDA backend returns
+  /// before the GPU has run it), ready() says whether it has finished,
+  /// complete() waits for it and fills `frame`. The scene's arrays are read
+  /// until then. By default (the CPU) begin() renders the whole frame.
+  virtual void begin(const Scene& scene, const FramePlan& plan, Frame& frame,
+                     const FrameOrder& /*order*/) {
+    render(scene, plan, frame);
+  }
+  virtual bool ready() { return true; }
+  virtual void complete(Frame& /*frame*/) {}
 };
 
 /// `passCandidates`: candidates the CPU backend bins per pass, 0 for its own
@@ -67,7 +82,8 @@ class Backend {
 std::unique_ptr<Backend> makeCpuBackend(std::uint64_t passCandidates = 0,
                                         SimdIsa isa = widestSimdIsa());
 /// Throws BackendUnavailableError when not compiled in or no device exists.
-std::unique_ptr<Backend> makeCudaBackend();
+/// `stream`: a cudaStream_t to render on, or null for the backend's own.
+std::unique_ptr<Backend> makeCudaBackend(void* stream = nullptr);
 int cudaDeviceCount();
 /// Where `pointer` points, as cudaPointerGetAttributes tells (host memory,
 /// pinned or not, is Host; managed memory is Device). Host without CUDA.

@@ -47,11 +47,11 @@ Image hostImage(const Frame& frame) {
   return image;
 }
 
-Renderer::Renderer(BackendKind kind) {
+Renderer::Renderer(BackendKind kind, void* cudaStream) {
   if (kind == BackendKind::Auto) {
     if (cudaAvailable()) {
       try {
-        backend_ = detail::makeCudaBackend();
+        backend_ = detail::makeCudaBackend(cudaStream);
         return;
       } catch (const Error&) {
         // A GPU this build cannot use (another architecture, a broken driver):
@@ -60,7 +60,8 @@ Renderer::Renderer(BackendKind kind) {
     }
     kind = BackendKind::Cpu;
   }
-  backend_ = kind == BackendKind::Cuda ? detail::makeCudaBackend() : detail::makeCpuBackend();
+  backend_ =
+      kind == BackendKind::Cuda ? detail::makeCudaBackend(cudaStream) : detail::makeCpuBackend();
 }
 
 Renderer::~Renderer() = default;
@@ -80,6 +81,13 @@ Frame Renderer::render(const Scene& scene, const TransferFunction& tf, const Cam
 
 void Renderer::render(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                       const RenderSettings& settings, Frame& frame) {
+  renderAsync(scene, tf, camera, settings, frame, nullptr);
+  finishFrame();
+}
+
+void Renderer::renderAsync(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                           const RenderSettings& settings, Frame& frame, void* waitEvent) {
+  finishFrame();  // one frame in flight: the one before completes first
   const auto start = std::chrono::steady_clock::now();
   if (scene.onDevice() && backend_->kind() != BackendKind::Cuda)
     throw InvalidArgumentError(
@@ -99,23 +107,34 @@ void Renderer::render(const Scene& scene, const TransferFunction& tf, const Came
   frame.devicePixels = nullptr;
   if (!plan.imageOnHost) {
     frame.image.pixels.clear();
-    backend_->render(scene, plan, frame);
-    frame.stats.totalMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return;
+  } else {
+    const std::size_t pixels = static_cast<std::size_t>(settings.width) * settings.height;
+    const auto image = [&] {
+      return "the " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+             " image (" + std::to_string((pixels * sizeof(Rgba)) >> 20) + " MiB)";
+    };
+    detail::convertAllocationFailure(image, [&] {
+      // Every backend writes every pixel.
+      detail::resizeRewritten(frame.image.pixels, pixels);
+    });
   }
-  const std::size_t pixels = static_cast<std::size_t>(settings.width) * settings.height;
-  const auto image = [&] {
-    return "the " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
-           " image (" + std::to_string((pixels * sizeof(Rgba)) >> 20) + " MiB)";
-  };
-  detail::convertAllocationFailure(image, [&] {
-    // Every backend writes every pixel.
-    detail::resizeRewritten(frame.image.pixels, pixels);
-  });
-  backend_->render(scene, plan, frame);
+  backend_->begin(scene, plan, frame, {waitEvent});
+  pending_ = &frame;
+  pendingStart_ = start;
+}
+
+bool Renderer::frameReady() {
+  return pending_ == nullptr || backend_->ready();
+}
+
+void Renderer::finishFrame() {
+  if (pending_ == nullptr) return;
+  Frame& frame = *pending_;
+  pending_ = nullptr;
+  backend_->complete(frame);
   frame.stats.totalMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pendingStart_)
+          .count();
 }
 
 }  // namespace pbvr

@@ -28,7 +28,7 @@ module pbvr
     integer(c_int32_t) :: frames_averaged
     real(c_double) :: gpu_ms
     integer(c_int64_t) :: particle_budget
-    real(c_double) :: render_ms, solver_ms, target_ms, share
+    real(c_double) :: render_ms, solver_ms, interval_ms, target_ms, share
   end type
 
   ! The C enums are ints: the status comes back as integer(c_int).

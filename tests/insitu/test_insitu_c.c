@@ -272,6 +272,34 @@ static void invalidCalls(void) {
   CHECK(pbvr_context_create(PBVR_BACKEND_CPU, 8u, &ctx) == PBVR_STATUS_INVALID_ARGUMENT);
 }
 
+static void asynchronous(void) {
+  pbvr_frame_stats stats;
+  pbvr_context ctx = newContext();
+  pbvr_array ax = floats(x, POINTS, 0), ay = floats(y, POINTS, 0), az = floats(z, POINTS, 0);
+  pbvr_array at = indices(tets, PBVR_TYPE_INT32, 4 * CELLS), af = floats(field, POINTS, 0);
+  pbvr_status status;
+  CHECK_OK(pbvr_share_mesh(ctx, &ax, &ay, &az, &at, CELLS));
+  CHECK_OK(pbvr_share_field(ctx, "f", &af));
+  renderInto(ctx, packed, &stats);
+  CHECK_OK(pbvr_render_async(ctx, NULL));
+  do {
+    status = pbvr_frame_query(ctx);
+  } while (status == PBVR_STATUS_NOT_READY);
+  CHECK(status == PBVR_STATUS_OK);
+  CHECK_OK(pbvr_frame_wait(ctx));
+  CHECK_OK(pbvr_copy_image(ctx, other, (int64_t)WIDTH * HEIGHT * 4));
+  CHECK(sameImage(packed, other));
+  CHECK_OK(pbvr_frame_wait(ctx)); /* nothing in flight: returns at once */
+  if (backend == PBVR_BACKEND_CPU) {
+    const float* device = NULL;
+    CHECK_OK(pbvr_set_image_on_device(ctx, 1)); /* the CPU keeps host images */
+    renderInto(ctx, other, &stats);
+    CHECK(pbvr_device_image(ctx, &device) == PBVR_STATUS_INVALID_ARGUMENT);
+  }
+  CHECK(pbvr_set_image_on_device(ctx, 2) == PBVR_STATUS_INVALID_ARGUMENT);
+  CHECK_OK(pbvr_context_destroy(ctx));
+}
+
 static void progressive(void) {
   pbvr_frame_stats stats;
   pbvr_context ctx = 0;
@@ -297,6 +325,7 @@ int main(int argc, char** argv) {
   layouts();
   updates();
   invalidCalls();
+  asynchronous();
   progressive();
   if (failures > 0) {
     fprintf(stderr, "test_insitu_c: %d check(s) failed\n", failures);

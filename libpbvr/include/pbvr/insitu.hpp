@@ -54,7 +54,8 @@ struct TimeBudget {
   /// Milliseconds per frame; 0: no such limit.
   double msPerFrame = 0.0;
   /// Share of the wall time between the starts of two frames, in (0, 1):
-  /// 0.1 lets rendering slow the solver by about 10%. 0: no such limit.
+  /// the target is share * that interval (0.1: rendering takes about 10% of
+  /// the solver's wall time). 0: no such limit.
   double share = 0.0;
   bool active() const { return msPerFrame > 0.0 || share > 0.0; }
 };
@@ -63,9 +64,10 @@ struct TimeBudget {
 struct InSituFrameReport {
   std::uint64_t particleBudget = 0;  // the budget (or opacity-mode cap) the frame used
   double renderMs = 0.0;             // the renderer's measured time (GPU on CUDA)
-  double solverMs = 0.0;  // wall time from the end of the previous frame to this one's start
-  double targetMs = 0.0;  // what the controller aimed at (0 without a budget)
-  /// renderMs / (solverMs + renderMs): the share of time the renderer took.
+  double solverMs = 0.0;             // wall time from the previous frame's end to this one's start
+  double intervalMs = 0.0;           // wall time from the previous frame's start to this one's
+  double targetMs = 0.0;             // what the controller aimed at (0 without a budget)
+  /// renderMs / intervalMs: the share of the time the renderer took.
   double share = 0.0;
 };
 
@@ -74,6 +76,9 @@ struct InSituOptions {
   /// Average the frames while the field, TF, camera and settings stay
   /// (ProgressiveRenderer): a paused solver gets a converging image.
   bool progressive = false;
+  /// CUDA backend: the solver's cudaStream_t to render on (in its order, at
+  /// its priority), or null for a stream of pbvr's own at the lowest priority.
+  void* cudaStream = nullptr;
 };
 
 class InSituContext {
@@ -120,9 +125,22 @@ class InSituContext {
   /// Renders a frame of the selected field. Throws InvalidArgumentError when
   /// no mesh or field was shared, or for settings the renderer rejects.
   const Image& render();
+  /// The same, asynchronous on the CUDA backend: returns once the frame is
+  /// enqueued; it starts on the GPU after `waitEvent` (a cudaEvent_t the
+  /// solver recorded after writing the arrays; null: at once). The shared
+  /// arrays are read until frameReady() is true or waitFrame() returns;
+  /// image() and stats() are the frame's after waitFrame(). A frame in flight
+  /// is finished by the next call that renders. Progressive frames and the
+  /// CPU render before returning.
+  void renderAsync(void* waitEvent = nullptr);
+  bool frameReady();
+  void waitFrame();
   /// The last frame's image (the progressive mean when progressive) and stats.
   const Image& image() const;
   const FrameStats& stats() const { return stats_; }
+  /// The last frame's image in GPU memory (ImageMemory::Device on the CUDA
+  /// backend, not progressive), valid until the next frame; else null.
+  const Rgba* deviceImage() const { return progressive_ ? nullptr : frame_.devicePixels; }
   /// Frames averaged into image() (1 unless progressive).
   int frameCount() const;
 
@@ -154,7 +172,8 @@ class InSituContext {
   TimeBudget timeBudget_;
   std::unique_ptr<detail::TimeBudgetController> controller_;
   InSituFrameReport report_;
-  std::optional<std::chrono::steady_clock::time_point> lastFrameEnd_;
+  std::optional<std::chrono::steady_clock::time_point> lastFrameStart_, lastFrameEnd_;
+  bool inFlight_ = false;
 };
 
 }  // namespace pbvr

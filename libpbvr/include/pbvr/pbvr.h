@@ -21,14 +21,19 @@
  * next frame's stats say how many bytes (bytes_converted).
  *
  * Lifetime rule: pbvr reads a shared array during the share/update call and,
- * if it was read in place, during every pbvr_render until the mesh or field
- * is shared again or the context is destroyed. Frames are synchronous: when
- * pbvr_render returns, pbvr reads nothing until the next call, so the solver
- * may write its arrays between calls, and must call pbvr_update_field (or
- * pbvr_share_mesh for moved points) before rendering the new values.
+ * if it was read in place, during every frame until the mesh or field is
+ * shared again or the context is destroyed. A frame reads the arrays until
+ * pbvr_render returns or, for pbvr_render_async, until pbvr_frame_query says
+ * PBVR_STATUS_OK or pbvr_frame_wait returns; between frames the solver may
+ * write its arrays, and calls pbvr_update_field (or pbvr_share_mesh for moved
+ * points) before rendering the new values. pbvr_update_field reads the values
+ * at once: call it when the solver's step that wrote them has finished.
  *
- * Memory: host arrays only in this version; a pointer CUDA reports as device
- * or managed memory gets PBVR_STATUS_UNSUPPORTED.
+ * Memory: host arrays, or arrays in GPU memory of the current CUDA device
+ * (found with cudaPointerGetAttributes) on a CUDA context: those are
+ * validated and measured by kernels and read where they are; frames upload
+ * nothing (bytes_uploaded 0 but for a changed transfer function). A mesh and
+ * its fields must be in one memory.
  *
  * Threads: calls on one context must not overlap; different contexts may be
  * used from different threads at once.
@@ -53,7 +58,8 @@ typedef enum pbvr_status {
   PBVR_STATUS_FILE_ERROR = 6,
   PBVR_STATUS_UNSUPPORTED = 7,   /* valid, but not done by this version (the message says) */
   PBVR_STATUS_BACKEND_ERROR = 8, /* a CUDA call failed */
-  PBVR_STATUS_INTERNAL_ERROR = 9
+  PBVR_STATUS_INTERNAL_ERROR = 9,
+  PBVR_STATUS_NOT_READY = 10 /* pbvr_frame_query: the frame is still running */
 } pbvr_status;
 
 typedef enum pbvr_backend {
@@ -84,6 +90,10 @@ typedef uint64_t pbvr_context;
 #define PBVR_PROGRESSIVE 1u /* average frames while field, view and settings stay */
 
 pbvr_status pbvr_context_create(int32_t backend, uint32_t flags, pbvr_context* out);
+/* The same, rendering on the solver's cudaStream_t (its order, its priority)
+ * instead of a stream pbvr creates at the lowest priority. */
+pbvr_status pbvr_context_create_on_stream(int32_t backend, uint32_t flags, void* cuda_stream,
+                                          pbvr_context* out);
 pbvr_status pbvr_context_destroy(pbvr_context ctx);
 /* The last failure's message for ctx (a message about the handle itself when
  * ctx is not a live context); "" after a success. Valid until the next call
@@ -120,13 +130,32 @@ pbvr_status pbvr_set_transfer_function(pbvr_context ctx, const float* rgba, int3
 
 /* Lets the renderer take at most ms_per_frame milliseconds a frame, or the
  * share (in (0, 1)) of the wall time between frames: a damped controller
- * sizes each frame's particle budget from the frames before (never above the
+ * sizes each frame's particle budget from the frames before (share: the
+ * target is share * the time between frame starts; never above the
  * budget set with pbvr_set_particle_budget) and settles within about 10
  * frames. Both 0: off. GPU time on CUDA, wall time on the CPU. */
 pbvr_status pbvr_set_time_budget(pbvr_context ctx, double ms_per_frame, double share);
 
 /* Renders a frame of the selected field (synchronous). */
 pbvr_status pbvr_render(pbvr_context ctx);
+/* Asynchronous (CUDA): returns once the frame is enqueued; it starts on the
+ * GPU after cuda_event (a cudaEvent_t the solver recorded after writing its
+ * arrays; NULL: at once). The shared arrays are read until pbvr_frame_query
+ * says PBVR_STATUS_OK or pbvr_frame_wait returns; the image and stats are the
+ * frame's after that. On the CPU (and for progressive frames) it renders
+ * before returning. */
+pbvr_status pbvr_render_async(pbvr_context ctx, void* cuda_event);
+/* PBVR_STATUS_OK when no frame is in flight or it has finished, else
+ * PBVR_STATUS_NOT_READY. Never waits. */
+pbvr_status pbvr_frame_query(pbvr_context ctx);
+/* Waits for the frame in flight. */
+pbvr_status pbvr_frame_wait(pbvr_context ctx);
+/* 1: the CUDA backend keeps the image in GPU memory (pbvr_device_image);
+ * 0 (default): host memory. */
+pbvr_status pbvr_set_image_on_device(pbvr_context ctx, int32_t on_device);
+/* The last image in GPU memory (width * height RGBA floats, row 0 at the
+ * top), valid until the next frame: after pbvr_set_image_on_device(ctx, 1). */
+pbvr_status pbvr_device_image(pbvr_context ctx, const float** rgba);
 /* The last image: width * height RGBA floats, row 0 at the top, into rgba
  * (capacity floats). */
 pbvr_status pbvr_copy_image(pbvr_context ctx, float* rgba, int64_t capacity);
@@ -148,8 +177,9 @@ typedef struct pbvr_frame_stats {
   uint64_t particle_budget; /* the budget (or opacity-mode cap) the frame used */
   double render_ms;         /* the renderer's time: gpu_ms on CUDA, total_ms on the CPU */
   double solver_ms;         /* wall time from the previous frame's end to this one's start */
+  double interval_ms;       /* wall time from the previous frame's start to this one's */
   double target_ms;         /* what the controller aimed at; 0 without a budget */
-  double share;             /* render_ms / (solver_ms + render_ms) */
+  double share;             /* render_ms / interval_ms */
 } pbvr_frame_stats;
 
 pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats);

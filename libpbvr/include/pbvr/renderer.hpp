@@ -5,6 +5,7 @@
 // keeps device buffers between frames); use one per thread.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -51,7 +52,11 @@ class Renderer {
   /// Auto picks CUDA when a device exists and this build has code for it,
   /// else the CPU. Asking for Cuda when it is not available throws
   /// BackendUnavailableError.
-  explicit Renderer(BackendKind kind = BackendKind::Auto);
+  explicit Renderer(BackendKind kind = BackendKind::Auto) : Renderer(kind, nullptr) {}
+  /// `cudaStream` (a cudaStream_t): the CUDA backend renders on the caller's
+  /// stream, in its order and at its priority, instead of a stream of its
+  /// own at the lowest priority. Ignored on the CPU.
+  Renderer(BackendKind kind, void* cudaStream);
   ~Renderer();
   Renderer(Renderer&&) noexcept;
   Renderer& operator=(Renderer&&) noexcept;
@@ -71,8 +76,24 @@ class Renderer {
   void render(const Scene& scene, const TransferFunction& tf, const Camera& camera,
               const RenderSettings& settings, Frame& frame);
 
+  /// An asynchronous frame: on the CUDA backend it returns once the frame is
+  /// enqueued, without waiting for the GPU (the CPU renders it before
+  /// returning). `waitEvent` (a cudaEvent_t, or null): the frame starts on
+  /// the GPU after it, e.g. after the solver's step that wrote the arrays.
+  /// Until finishFrame() returns, the scene's arrays are read and `frame` is
+  /// written; the next render call finishes the frame first. Invalid input
+  /// throws before anything is enqueued.
+  void renderAsync(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                   const RenderSettings& settings, Frame& frame, void* waitEvent = nullptr);
+  /// True when no frame is in flight or the GPU has finished it (never waits).
+  bool frameReady();
+  /// Waits for the frame in flight and completes it (stats, host image).
+  void finishFrame();
+
  private:
   std::unique_ptr<detail::Backend> backend_;
+  Frame* pending_ = nullptr;  // the frame renderAsync enqueued
+  std::chrono::steady_clock::time_point pendingStart_;
 };
 
 }  // namespace pbvr

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -50,7 +51,9 @@ struct BudgetHeld {
 
 class CudaBackend final : public Backend {
  public:
-  CudaBackend() {
+  /// `external`: the caller's stream to render on (its priority and order),
+  /// or null for a stream of the backend's own at the lowest priority.
+  explicit CudaBackend(cudaStream_t external) : external_(external) {
     PBVR_CUDA_CHECK(cudaGetDevice(&device_));
     PBVR_CUDA_CHECK(cudaGetDeviceProperties(&properties_, device_));
     requireCodeForDevice();
@@ -58,7 +61,8 @@ class CudaBackend final : public Backend {
     // The solver that shares the GPU keeps priority: render on the lowest.
     int leastPriority = 0, greatestPriority = 0;
     PBVR_CUDA_CHECK(cudaDeviceGetStreamPriorityRange(&leastPriority, &greatestPriority));
-    stream_ = createStream(cudaStreamNonBlocking, leastPriority);
+    if (external_ == nullptr) stream_ = createStream(cudaStreamNonBlocking, leastPriority);
+    done_ = createEvent(cudaEventDisableTiming);
     for (CudaEvent& event : events_) event = createEvent();
     // Mapped: the superimpose kernel writes the totals straight to the host.
     hostTotals_ = MappedHostArray<std::uint64_t>(kTotals);
@@ -69,11 +73,33 @@ class CudaBackend final : public Backend {
   /// The frame's stages in the stream, in order; the host waits for the GPU
   /// once, after the download.
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
+    begin(scene, plan, frame, {});
+    complete(frame);
+  }
+
+  /// Enqueues the frame (after `order.waitEvent`, when given) and returns:
+  /// the host does not wait for the GPU until complete().
+  void begin(const Scene& scene, const FramePlan& plan, Frame& frame,
+             const FrameOrder& order) override {
+    if (pending_) complete(*pendingFrame_);  // one frame in flight at a time
     frame.stats.device = properties_.name;
     bytesUploaded_ = 0;
+    if (order.waitEvent != nullptr)
+      PBVR_CUDA_CHECK(cudaStreamWaitEvent(stream(), static_cast<cudaEvent_t>(order.waitEvent), 0));
     const bool upload = scene.id() != uploadedScene_;
     reserveAll(scene, plan, upload);
-    StageTimer stages(plan.stageTimes, events_, stream_.get());
+    try {
+      enqueue(scene, plan, upload);
+    } catch (...) {
+      pending_.reset();  // no frame in flight after a failure
+      throw;
+    }
+    pendingFrame_ = &frame;
+  }
+
+  void enqueue(const Scene& scene, const FramePlan& plan, bool upload) {
+    Pending& p = pending_.emplace(plan, events_, stream());
+    StageTimer& stages = p.stages;
     if (upload && scene.onDevice()) {
       bindDeviceScene(scene);
       stages.end("upload");
@@ -89,15 +115,16 @@ class CudaBackend final : public Backend {
     const SceneView view = sceneView(scene.cellCount());
     const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
                                       plan.density};
-    const BoundInputs inputs = BoundInputs::of(scene, plan);
-    const BudgetHeld held = heldBudget(inputs, plan);
-    const SlotCounter counter = SlotCounter::forCells(scene.cellCount());
-    stages.end("budget", budget(view, particleFrame, plan, held, counter));
+    p.inputs = BoundInputs::of(scene, plan);
+    p.held = heldBudget(p.inputs, plan);
+    p.counter = SlotCounter::forCells(scene.cellCount());
+    p.cells = scene.cellCount();
+    stages.end("budget", budget(view, particleFrame, plan, p.held, p.counter));
     stages.end("clear", clearSubpixels(plan));
     const TileMarks marks = tileMarks(plan);
-    generate(view, particleFrame, plan, counter, marks);
+    generate(view, particleFrame, plan, p.counter, marks);
     stages.end("generate");
-    const WrittenImage written = superimpose(plan, tf, marks);
+    p.written = superimpose(plan, tf, marks);
     stages.end("superimpose");
     if (plan.gaussian) {
       gaussian(plan);
@@ -105,14 +132,33 @@ class CudaBackend final : public Backend {
     }
     stages.end("download", download(plan));
     stages.finish();
-    PBVR_CUDA_CHECK(cudaStreamSynchronize(stream_.get()));
-    frameCompleted(plan, inputs, held, written, counter, scene.cellCount());
+    PBVR_CUDA_CHECK(cudaEventRecord(done_.get(), stream()));
+  }
+
+  bool ready() override {
+    if (!pending_) return true;
+    const cudaError_t status = cudaEventQuery(done_.get());
+    if (status == cudaErrorNotReady) return false;
+    PBVR_CUDA_CHECK(status);
+    return true;
+  }
+
+  /// Waits for the frame begin() enqueued and fills `frame` from it.
+  void complete(Frame& frame) override {
+    if (!pending_) return;
+    // Whatever happens below, the frame is no longer in flight.
+    Pending p = std::move(*pending_);
+    pending_.reset();
+    pendingFrame_ = nullptr;
+    PBVR_CUDA_CHECK(cudaEventSynchronize(done_.get()));
+    const FramePlan& plan = p.plan;
+    frameCompleted(plan, p.inputs, p.held, p.written, p.counter, p.cells);
     const double hostCopyMs = deliverImage(plan, frame);
-    stages.report(frame.stats.stageMs);
-    frame.stats.gpuMs = stages.gpuMs();
+    p.stages.report(frame.stats.stageMs);
+    frame.stats.gpuMs = p.stages.gpuMs();
     if (plan.imageOnHost && plan.stageTimes)
       frame.stats.stageMs.emplace_back("host_copy", hostCopyMs);  // pinned -> image
-    reportTotals(plan, held, frame.stats);
+    reportTotals(plan, p.held, frame.stats);
     frame.stats.bytesUploaded = bytesUploaded_;
     frame.stats.bytesDownloaded = plan.imageOnHost ? pixelCount(plan) * sizeof(Rgba) : 0;
   }
@@ -164,7 +210,7 @@ class CudaBackend final : public Backend {
     if (tileStamps_.growthBytes(tiles) > 0) {
       tileStamps_.reserve(tiles);
       PBVR_CUDA_CHECK(
-          cudaMemsetAsync(tileStamps_.data(), 0, tiles * sizeof(std::uint32_t), stream_.get()));
+          cudaMemsetAsync(tileStamps_.data(), 0, tiles * sizeof(std::uint32_t), stream()));
       tileStamp_ = 0;
     }
     liveCells_.reserve(cells);
@@ -252,8 +298,8 @@ class CudaBackend final : public Backend {
     }
     copyToDevice(scalar_, scene.scalar());
     in_ = {px_.data(), py_.data(), pz_.data(), tets_.data(), scalar_.data(), volume_.data()};
-    packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(in_.px, in_.py, in_.pz, in_.scalar,
-                                                                points, packed_.data());
+    packKernel<<<blocksFor(points), kBlock, 0, stream()>>>(in_.px, in_.py, in_.pz, in_.scalar,
+                                                           points, packed_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     uploadedScene_ = scene.id();
   }
@@ -268,8 +314,8 @@ class CudaBackend final : public Backend {
     uploadedMesh_ = 0;  // the own mesh buffers no longer match in_
     in_ = {scene.px().data(),   scene.py().data(),     scene.pz().data(),
            scene.tets().data(), scene.scalar().data(), scene.deviceCellVolume()};
-    packKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(in_.px, in_.py, in_.pz, in_.scalar,
-                                                                points, packed_.data());
+    packKernel<<<blocksFor(points), kBlock, 0, stream()>>>(in_.px, in_.py, in_.pz, in_.scalar,
+                                                           points, packed_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
     uploadedScene_ = scene.id();
   }
@@ -287,8 +333,8 @@ class CudaBackend final : public Backend {
 
   /// Pre-classification: the vertices' colours.
   void classify(const TfView& tf, std::int64_t points) {
-    classifyKernel<<<blocksFor(points), kBlock, 0, stream_.get()>>>(tf, in_.scalar, points,
-                                                                    vertexColor_.data());
+    classifyKernel<<<blocksFor(points), kBlock, 0, stream()>>>(tf, in_.scalar, points,
+                                                               vertexColor_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
   }
 
@@ -329,7 +375,7 @@ class CudaBackend final : public Backend {
       PBVR_CUDA_CHECK(cudaMemsetAsync(
           totals_.data() + kEmitted, 0,
           ((held.counts ? kCountWords : kBoundSum) - kEmitted) * sizeof(unsigned long long),
-          stream_.get()));
+          stream()));
     countersEmptied_ = false;
     if (!held.counts) drawCounts(plan, held.means, counter, view.cellCount);
     return enqueued;
@@ -339,9 +385,9 @@ class CudaBackend final : public Backend {
   void makeBounds(const SceneView& view, const ParticleFrame& particleFrame,
                   const FramePlan& plan) {
     cache_.invalidate();
-    PBVR_CUDA_CHECK(cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long),
-                                    stream_.get()));
-    boundKernel<<<blocksFor(view.cellCount), kBlock, 0, stream_.get()>>>(
+    PBVR_CUDA_CHECK(
+        cudaMemsetAsync(totals_.data() + kBoundSum, 0, 2 * sizeof(unsigned long long), stream()));
+    boundKernel<<<blocksFor(view.cellCount), kBlock, 0, stream()>>>(
         view, particleFrame, in_.volume, plan.candidatesPerBoundVolume, cellBound_.data(),
         totals_.data() + kBoundSum);
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -354,8 +400,8 @@ class CudaBackend final : public Backend {
     PBVR_CUDA_CHECK(cub::DeviceSelect::If(
         selectTemp_.data(), selectBytes, thrust::counting_iterator<std::int64_t>(0),
         liveCells_.data(), totals_.data() + kLiveCount, cells,
-        HasMean{in_.volume, cellBound_.data(), plan.candidatesPerBoundVolume}, stream_.get()));
-    liveMeansKernel<<<blocksFor(cells), kBlock, 0, stream_.get()>>>(
+        HasMean{in_.volume, cellBound_.data(), plan.candidatesPerBoundVolume}, stream()));
+    liveMeansKernel<<<blocksFor(cells), kBlock, 0, stream()>>>(
         plan.density, liveCells_.data(), totals_.data() + kLiveCount, in_.volume, cellBound_.data(),
         plan.candidatesPerBoundVolume, totals_.data() + kBoundSum, plan.particleBudget,
         liveMeans_.data());
@@ -368,7 +414,7 @@ class CudaBackend final : public Backend {
     // Until the frame that compacts them ends, the host does not know how
     // many cells are live: that frame's grid is sized for all.
     const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
-    drawCountsKernel<<<blocksFor(countItems), kBlock, 0, stream_.get()>>>(
+    drawCountsKernel<<<blocksFor(countItems), kBlock, 0, stream()>>>(
         liveMeans_.data(), liveCells_.data(), plan.seed, counter,
         static_cast<std::int64_t>(std::min(slotCells_.capacity(), offsets_.capacity() - 1)),
         slotCells_.data(), offsets_.data(), totals_.data() + kLiveCount, countWordsInUse());
@@ -384,13 +430,13 @@ class CudaBackend final : public Backend {
     if (emptyKeys_ < plan.subpixelCount()) {
       PBVR_CUDA_CHECK(cudaMemsetAsync(keys_.data(), 0xff,
                                       plan.subpixelCount() * sizeof(std::uint64_t),
-                                      stream_.get()));  // all bits set = kEmptyKey
+                                      stream()));  // all bits set = kEmptyKey
       enqueued = true;
     }
     emptyKeys_ = 0;
     if (++tileStamp_ == 0) {  // wrapped around: no stamp may be mistaken for this frame's
-      PBVR_CUDA_CHECK(cudaMemsetAsync(
-          tileStamps_.data(), 0, tileStamps_.capacity() * sizeof(std::uint32_t), stream_.get()));
+      PBVR_CUDA_CHECK(cudaMemsetAsync(tileStamps_.data(), 0,
+                                      tileStamps_.capacity() * sizeof(std::uint32_t), stream()));
       tileStamp_ = 1;
       enqueued = true;
     }
@@ -405,7 +451,7 @@ class CudaBackend final : public Backend {
   void generate(const SceneView& view, const ParticleFrame& particleFrame, const FramePlan& plan,
                 const SlotCounter& counter, const TileMarks& marks) {
     kGenerateKernels[plan.classification][plan.density]<<<
-        generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream_.get()>>>(
+        generateBlocks_[plan.classification][plan.density], kGenerateBlock, 0, stream()>>>(
         view, particleFrame, counter, slotCells_.data(), offsets_.data(), keys_.data(), marks,
         countWordsInUse(), totals_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -423,7 +469,7 @@ class CudaBackend final : public Backend {
                                emptyPixel(view),
                                tileStamp_};
     const bool keepEmpty = written_.precedes(written);
-    superimposeKernel<<<imageGrid(plan), imageBlock(), 0, stream_.get()>>>(
+    superimposeKernel<<<imageGrid(plan), imageBlock(), 0, stream()>>>(
         keys_.data(), view, marks, keepEmpty, written.target, totals_.data(), countPair_,
         hostTotals_.device());
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -431,8 +477,8 @@ class CudaBackend final : public Backend {
   }
 
   void gaussian(const FramePlan& plan) {
-    gaussianKernel<<<imageGrid(plan), imageBlock(), 0, stream_.get()>>>(
-        unfiltered_.data(), plan.width, plan.height, image_.data());
+    gaussianKernel<<<imageGrid(plan), imageBlock(), 0, stream()>>>(unfiltered_.data(), plan.width,
+                                                                   plan.height, image_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
   }
 
@@ -442,7 +488,7 @@ class CudaBackend final : public Backend {
     if (!plan.imageOnHost) return false;
     PBVR_CUDA_CHECK(cudaMemcpyAsync(hostImage_.data(), image_.data(),
                                     pixelCount(plan) * sizeof(Rgba), cudaMemcpyDeviceToHost,
-                                    stream_.get()));
+                                    stream()));
     return true;
   }
 
@@ -531,7 +577,7 @@ class CudaBackend final : public Backend {
   void copyToDevice(DeviceBuffer<T>& buffer, std::span<const T> values) {
     buffer.reserve(values.size());
     PBVR_CUDA_CHECK(cudaMemcpyAsync(buffer.data(), values.data(), values.size() * sizeof(T),
-                                    cudaMemcpyHostToDevice, stream_.get()));
+                                    cudaMemcpyHostToDevice, stream()));
     bytesUploaded_ += values.size() * sizeof(T);
   }
 
@@ -539,6 +585,23 @@ class CudaBackend final : public Backend {
   cudaDeviceProp properties_{};
   int generateBlocks_[3][2] = {};  // per mode: as many as are resident at once
   std::uint64_t uploadedScene_ = 0;
+  cudaStream_t external_ = nullptr;
+  cudaStream_t stream() const { return external_ != nullptr ? external_ : stream_.get(); }
+  // The frame begin() enqueued and complete() has not finished.
+  struct Pending {
+    Pending(const FramePlan& frame, const StageEvents& events, cudaStream_t stream)
+        : plan(frame), stages(frame.stageTimes, events, stream) {}
+    FramePlan plan;
+    StageTimer stages;
+    BoundInputs inputs{};
+    BudgetHeld held{};
+    SlotCounter counter{};
+    WrittenImage written{};
+    std::int64_t cells = 0;
+  };
+  std::optional<Pending> pending_;
+  Frame* pendingFrame_ = nullptr;
+  CudaEvent done_;                   // recorded after the frame's last stage
   std::uint64_t uploadedMesh_ = 0;   // the meshId whose arrays px_ .. volume_ hold
   std::uint64_t bytesUploaded_ = 0;  // by the frame in progress
   DeviceBuffer<float> px_, py_, pz_, scalar_;
@@ -616,10 +679,10 @@ void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host) {
   PBVR_CUDA_CHECK(cudaMemcpy(host, device, count * sizeof(Rgba), cudaMemcpyDeviceToHost));
 }
 
-std::unique_ptr<Backend> makeCudaBackend() {
+std::unique_ptr<Backend> makeCudaBackend(void* stream) {
   if (cudaDeviceCount() <= 0)
     throw BackendUnavailableError("the CUDA backend is not available: no CUDA device was found");
-  return std::make_unique<CudaBackend>();
+  return std::make_unique<CudaBackend>(static_cast<cudaStream_t>(stream));
 }
 
 }  // namespace pbvr::detail

@@ -20,7 +20,7 @@ void copyFromDevice(const Rgba*, std::size_t, Rgba*) {
   throw BackendUnavailableError("this pbvr was built without CUDA: there is no device image");
 }
 
-std::unique_ptr<Backend> makeCudaBackend() {
+std::unique_ptr<Backend> makeCudaBackend(void*) {
   throw BackendUnavailableError(
       "the CUDA backend is not available: this pbvr was built without CUDA (PBVR_WITH_CUDA=OFF)");
 }

@@ -58,10 +58,10 @@ inline CudaStream createStream(unsigned int flags, int priority) {
   return CudaStream(stream);
 }
 
-/// cudaEventCreate: default flags, so it can time.
-inline CudaEvent createEvent() {
+/// cudaEventCreateWithFlags: by default flags 0, so it can time.
+inline CudaEvent createEvent(unsigned int flags = cudaEventDefault) {
   cudaEvent_t event = nullptr;
-  PBVR_CUDA_CHECK(cudaEventCreate(&event));
+  PBVR_CUDA_CHECK(cudaEventCreateWithFlags(&event, flags));
   return CudaEvent(event);
 }
 

@@ -127,6 +127,11 @@ std::string nameOf(const char* name) {
 extern "C" {
 
 pbvr_status pbvr_context_create(int32_t backend, uint32_t flags, pbvr_context* out) {
+  return pbvr_context_create_on_stream(backend, flags, nullptr, out);
+}
+
+pbvr_status pbvr_context_create_on_stream(int32_t backend, uint32_t flags, void* cuda_stream,
+                                          pbvr_context* out) {
   return guarded(tHandleMessage, [&] {
     require(out != nullptr, "pbvr_context_create: out is a null pointer");
     require(backend >= PBVR_BACKEND_AUTO && backend <= PBVR_BACKEND_CUDA,
@@ -138,7 +143,7 @@ pbvr_status pbvr_context_create(int32_t backend, uint32_t flags, pbvr_context* o
                                                    pbvr::BackendKind::Cuda};
     auto box = std::make_shared<Box>();
     box->context = std::make_unique<InSituContext>(
-        pbvr::InSituOptions{kKinds[backend], (flags & PBVR_PROGRESSIVE) != 0});
+        pbvr::InSituOptions{kKinds[backend], (flags & PBVR_PROGRESSIVE) != 0, cuda_stream});
     std::lock_guard<std::mutex> lock(gRegistryMutex);
     const pbvr_context handle = gNextHandle++;
     gRegistry.emplace(handle, std::move(box));
@@ -294,6 +299,42 @@ pbvr_status pbvr_render(pbvr_context ctx) {
   return onContext(ctx, "pbvr_render", [&](InSituContext& context) { context.render(); });
 }
 
+pbvr_status pbvr_render_async(pbvr_context ctx, void* cuda_event) {
+  return onContext(ctx, "pbvr_render_async",
+                   [&](InSituContext& context) { context.renderAsync(cuda_event); });
+}
+
+pbvr_status pbvr_frame_query(pbvr_context ctx) {
+  bool ready = true;
+  const pbvr_status status = onContext(
+      ctx, "pbvr_frame_query", [&](InSituContext& context) { ready = context.frameReady(); });
+  return status == PBVR_STATUS_OK && !ready ? PBVR_STATUS_NOT_READY : status;
+}
+
+pbvr_status pbvr_frame_wait(pbvr_context ctx) {
+  return onContext(ctx, "pbvr_frame_wait", [&](InSituContext& context) { context.waitFrame(); });
+}
+
+pbvr_status pbvr_set_image_on_device(pbvr_context ctx, int32_t on_device) {
+  return onContext(ctx, "pbvr_set_image_on_device", [&](InSituContext& context) {
+    require(on_device == 0 || on_device == 1, "on_device must be 0 or 1");
+    pbvr::RenderSettings settings = context.settings();
+    settings.imageMemory = on_device ? pbvr::ImageMemory::Device : pbvr::ImageMemory::Host;
+    context.setSettings(settings);
+  });
+}
+
+pbvr_status pbvr_device_image(pbvr_context ctx, const float** rgba) {
+  return onContext(ctx, "pbvr_device_image", [&](InSituContext& context) {
+    require(rgba != nullptr, "rgba is a null pointer");
+    const pbvr::Rgba* pixels = context.deviceImage();
+    require(pixels != nullptr,
+            "the last frame's image is not in GPU memory (CUDA backend and "
+            "pbvr_set_image_on_device(ctx, 1) first)");
+    *rgba = reinterpret_cast<const float*>(pixels);
+  });
+}
+
 pbvr_status pbvr_image_size(pbvr_context ctx, int32_t* width, int32_t* height) {
   return onContext(ctx, "pbvr_image_size", [&](InSituContext& context) {
     require(width != nullptr && height != nullptr, "width and height must not be null");
@@ -342,6 +383,7 @@ pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats) {
     stats->particle_budget = report.particleBudget;
     stats->render_ms = report.renderMs;
     stats->solver_ms = report.solverMs;
+    stats->interval_ms = report.intervalMs;
     stats->target_ms = report.targetMs;
     stats->share = report.share;
   });

@@ -12,6 +12,10 @@
 
 namespace pbvr {
 namespace {
+double milliseconds(std::chrono::steady_clock::time_point from,
+                    std::chrono::steady_clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
 // The time budget never asks for fewer particles (a frame of almost none is
 // of no use, and its time is the frame's fixed cost).
 constexpr std::uint64_t kMinimumTimedBudget = 10'000;
@@ -21,7 +25,13 @@ InSituContext::InSituContext(const InSituOptions& options) : renderer_(options.b
   if (options.progressive) progressive_.emplace(renderer_.backend());
 }
 
-InSituContext::~InSituContext() = default;
+InSituContext::~InSituContext() {
+  try {
+    waitFrame();  // the GPU may still read the arrays and buffers about to go
+  } catch (...) {
+    // A destructor must not throw; the frame's error has no one to go to.
+  }
+}
 
 BackendKind InSituContext::backend() const {
   return renderer_.backend();
@@ -41,6 +51,7 @@ bool InSituContext::inGpuMemory(const void* pointer, const std::string& what) co
 }
 
 void InSituContext::shareMesh(const PointsView& points, const TetsView& tets) {
+  waitFrame();  // the frame in flight reads the arrays these replace
   const bool device = inGpuMemory(points.x.data, "the x coordinates");
   if (inGpuMemory(points.y.data, "the y coordinates") != device ||
       inGpuMemory(points.z.data, "the z coordinates") != device ||
@@ -77,6 +88,7 @@ InSituContext::SharedField& InSituContext::field(std::string_view name) {
 }
 
 void InSituContext::shareField(std::string_view name, const ArrayView& values) {
+  waitFrame();  // the frame in flight reads the arrays these replace
   if (!mesh_) throw InvalidArgumentError("share the mesh before its fields");
   if (name.empty()) throw InvalidArgumentError("a field needs a name");
   const FieldView view{std::string(name), values};
@@ -106,6 +118,7 @@ void InSituContext::updateField(std::string_view name) {
 }
 
 void InSituContext::selectField(std::string_view name) {
+  waitFrame();  // the frame in flight reads the arrays these replace
   const SharedField& shared = field(name);
   if (shared.name == selected_) return;
   Scene scene = withField(FieldView{shared.name, shared.values});
@@ -150,6 +163,13 @@ void InSituContext::setTimeBudget(const TimeBudget& budget) {
 }
 
 const Image& InSituContext::render() {
+  renderAsync(nullptr);
+  waitFrame();
+  return image();
+}
+
+void InSituContext::renderAsync(void* waitEvent) {
+  waitFrame();
   if (!mesh_) throw InvalidArgumentError("no mesh was shared");
   if (!scene_) throw InvalidArgumentError("no field was shared");
   TransferFunction tf = tf_;
@@ -161,35 +181,47 @@ const Image& InSituContext::render() {
   const Camera camera = camera_.value_or(
       Camera::frame(scene_->bounds(), static_cast<double>(settings_.width) / settings_.height));
   const auto start = std::chrono::steady_clock::now();
-  const double solverMs =
-      lastFrameEnd_ ? std::chrono::duration<double, std::milli>(start - *lastFrameEnd_).count()
-                    : 0.0;
+  report_ = {};
+  if (lastFrameEnd_) report_.solverMs = milliseconds(*lastFrameEnd_, start);
+  if (lastFrameStart_) report_.intervalMs = milliseconds(*lastFrameStart_, start);
   RenderSettings settings = settings_;
   if (controller_) settings.particleBudget = controller_->budget();
+  report_.particleBudget = settings.particleBudget;
   if (progressive_) {
+    // The running mean needs each frame's image: progressive frames are synchronous.
     progressive_->renderNext(*scene_, tf, camera, settings);
+  } else {
+    renderer_.renderAsync(*scene_, tf, camera, settings, frame_, waitEvent);
+  }
+  lastFrameStart_ = start;
+  inFlight_ = true;
+}
+
+bool InSituContext::frameReady() {
+  return !inFlight_ || progressive_ || renderer_.frameReady();
+}
+
+void InSituContext::waitFrame() {
+  if (!inFlight_) return;
+  inFlight_ = false;
+  if (progressive_) {
     stats_ = progressive_->lastStats();
   } else {
-    renderer_.render(*scene_, tf, camera, settings, frame_);
+    renderer_.finishFrame();
     stats_ = frame_.stats;
   }
   lastFrameEnd_ = std::chrono::steady_clock::now();
-  report_ = {};
-  report_.particleBudget = settings.particleBudget;
   report_.renderMs = stats_.gpuMs > 0.0 ? stats_.gpuMs : stats_.totalMs;
-  report_.solverMs = solverMs;
-  report_.share = solverMs > 0.0 ? report_.renderMs / (solverMs + report_.renderMs) : 0.0;
+  if (report_.intervalMs > 0.0) report_.share = report_.renderMs / report_.intervalMs;
   if (controller_) {
-    // Share: render / (solver + render) = s  <=>  render = s / (1 - s) * solver.
-    // (No target before the solver's first interval is known.)
-    report_.targetMs = timeBudget_.msPerFrame > 0.0
-                           ? timeBudget_.msPerFrame
-                           : timeBudget_.share / (1.0 - timeBudget_.share) * solverMs;
+    // A share s of the time between frames: render = s * interval. (No
+    // target before the first interval is known.)
+    report_.targetMs = timeBudget_.msPerFrame > 0.0 ? timeBudget_.msPerFrame
+                                                    : timeBudget_.share * report_.intervalMs;
     controller_->update(report_.renderMs, report_.targetMs);
   }
   stats_.bytesConverted = static_cast<std::uint64_t>(pendingConverted_);
   pendingConverted_ = 0;
-  return image();
 }
 
 const Image& InSituContext::image() const {
