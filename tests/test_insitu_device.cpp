@@ -65,6 +65,26 @@ struct HostArrays {
   std::int64_t cells() const { return static_cast<std::int64_t>(tets.size() / 4); }
 };
 
+// The packed float32/int32 arrays of HostArrays in GPU memory.
+struct DeviceMesh {
+  DeviceArray<float> x, y, z, field;
+  DeviceArray<std::int32_t> tets;
+  std::int64_t points, cells;
+  explicit DeviceMesh(const HostArrays& host)
+      : x(host.x),
+        y(host.y),
+        z(host.z),
+        field(host.field),
+        tets(host.tets),
+        points(host.points()),
+        cells(host.cells()) {}
+  void share(InSituContext& context) const {
+    context.shareMesh(PointsView::separate(x.data, y.data, z.data, points),
+                      TetsView::of(tets.data, cells));
+    context.shareField("density", ArrayView::of(field.data, points));
+  }
+};
+
 class InSituDevice : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -86,12 +106,9 @@ class InSituDevice : public ::testing::Test {
 
 TEST_F(InSituDevice, PackedArraysAreReadInPlaceAndFramesUploadNothing) {
   const HostArrays host;
-  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
-  DeviceArray tets(host.tets);
+  DeviceMesh device(host);
   auto gpu = context();
-  gpu->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                 TetsView::of(tets.data, host.cells()));
-  gpu->shareField("density", ArrayView::of(field.data, host.points()));
+  device.share(*gpu);
   gpu->render();
   EXPECT_EQ(gpu->stats().bytesConverted, 0u);
   // The first frame uploads the TF table only; the next ones nothing at all.
@@ -118,12 +135,9 @@ TEST_F(InSituDevice, PackedArraysAreReadInPlaceAndFramesUploadNothing) {
 
 TEST_F(InSituDevice, OtherLayoutsAreConvertedOnTheDeviceAndGiveTheSameImage) {
   const HostArrays host;
-  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
-  DeviceArray tets(host.tets);
+  DeviceMesh device(host);
   auto packed = context();
-  packed->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                    TetsView::of(tets.data, host.cells()));
-  packed->shareField("density", ArrayView::of(field.data, host.points()));
+  device.share(*packed);
   const Image expected = packed->render();
 
   DeviceArray xd(host.xd), yd(host.yd), zd(host.zd), fieldd(host.fieldd);
@@ -139,43 +153,35 @@ TEST_F(InSituDevice, OtherLayoutsAreConvertedOnTheDeviceAndGiveTheSameImage) {
   DeviceArray xyz(host.xyz);
   auto interleaved = context();
   interleaved->shareMesh(PointsView::interleaved(xyz.data, host.points()),
-                         TetsView::of(tets.data, host.cells()));
-  interleaved->shareField("density", ArrayView::of(field.data, host.points()));
+                         TetsView::of(device.tets.data, host.cells()));
+  interleaved->shareField("density", ArrayView::of(device.field.data, host.points()));
   EXPECT_TRUE(identical(interleaved->render(), expected));
   EXPECT_EQ(interleaved->stats().bytesConverted, static_cast<std::uint64_t>(12 * host.points()));
 }
 
 TEST_F(InSituDevice, AnUpdateInPlaceRendersAsAFreshContext) {
   HostArrays host;
-  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
-  DeviceArray tets(host.tets);
+  DeviceMesh device(host);
   auto gpu = context();
-  gpu->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                 TetsView::of(tets.data, host.cells()));
-  gpu->shareField("density", ArrayView::of(field.data, host.points()));
+  device.share(*gpu);
   gpu->render();
   for (std::size_t p = 0; p < host.field.size(); ++p)
     host.field[p] = 0.5f * host.field[p] + 0.25f * std::sin(4.0f * host.x[p]);
-  field.write(host.field);  // the solver's step, on the GPU
+  device.field.write(host.field);  // the solver's step, on the GPU
   gpu->updateField("density");
   const Image updated = gpu->render();
   EXPECT_EQ(gpu->stats().bytesUploaded, 0u);
   EXPECT_EQ(gpu->stats().bytesConverted, 0u);
   auto fresh = context();
-  fresh->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                   TetsView::of(tets.data, host.cells()));
-  fresh->shareField("density", ArrayView::of(field.data, host.points()));
+  device.share(*fresh);
   EXPECT_TRUE(identical(fresh->render(), updated));
 }
 
 TEST_F(InSituDevice, AnAsynchronousFrameAfterTheSolversEventGivesTheSynchronousImage) {
   const HostArrays host;
-  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
-  DeviceArray tets(host.tets);
+  DeviceMesh device(host);
   auto gpu = context();
-  gpu->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                 TetsView::of(tets.data, host.cells()));
-  gpu->shareField("density", ArrayView::of(field.data, host.points()));
+  device.share(*gpu);
   const Image synchronous = gpu->render();
   // The solver's stream: some work, then the event the frame waits for.
   cudaStream_t solver = nullptr;
@@ -196,20 +202,15 @@ TEST_F(InSituDevice, AnAsynchronousFrameAfterTheSolversEventGivesTheSynchronousI
 
 TEST_F(InSituDevice, ARendererOnTheSolversStreamGivesTheSameImage) {
   const HostArrays host;
-  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
-  DeviceArray tets(host.tets);
+  DeviceMesh device(host);
   auto own = context();
-  own->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                 TetsView::of(tets.data, host.cells()));
-  own->shareField("density", ArrayView::of(field.data, host.points()));
+  device.share(*own);
   cudaStream_t solver = nullptr;
   ASSERT_EQ(cudaStreamCreate(&solver), cudaSuccess);
   {
     InSituContext onSolver({.backend = BackendKind::Cuda, .cudaStream = solver});
     onSolver.setSettings(settings());
-    onSolver.shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                       TetsView::of(tets.data, host.cells()));
-    onSolver.shareField("density", ArrayView::of(field.data, host.points()));
+    device.share(onSolver);
     EXPECT_TRUE(identical(onSolver.render(), own->render()));
   }
   cudaStreamDestroy(solver);
@@ -217,19 +218,16 @@ TEST_F(InSituDevice, ARendererOnTheSolversStreamGivesTheSameImage) {
 
 TEST_F(InSituDevice, BadDeviceInputIsAClearErrorAndChangesNothing) {
   HostArrays host;
-  DeviceArray x(host.x), y(host.y), z(host.z), field(host.field);
-  DeviceArray tets(host.tets);
+  DeviceMesh device(host);
   auto gpu = context();
-  gpu->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                 TetsView::of(tets.data, host.cells()));
-  gpu->shareField("density", ArrayView::of(field.data, host.points()));
+  device.share(*gpu);
   const Image before = gpu->render();
 
   std::vector<std::int32_t> broken = host.tets;
   broken[4 * 17 + 2] = static_cast<std::int32_t>(host.points());
   DeviceArray badTets(broken);
   try {
-    gpu->shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
+    gpu->shareMesh(PointsView::separate(device.x.data, device.y.data, device.z.data, host.points()),
                    TetsView::of(badTets.data, host.cells()));
     ADD_FAILURE() << "an index out of range was accepted";
   } catch (const InvalidMeshError& error) {
@@ -243,15 +241,17 @@ TEST_F(InSituDevice, BadDeviceInputIsAClearErrorAndChangesNothing) {
   // Host and device arrays mixed.
   EXPECT_THROW(gpu->shareField("density", ArrayView::of(host.field.data(), host.points())),
                InvalidArgumentError);
-  EXPECT_THROW(gpu->shareMesh(PointsView::separate(x.data, y.data, host.z.data(), host.points()),
-                              TetsView::of(tets.data, host.cells())),
+  EXPECT_THROW(gpu->shareMesh(
+                   PointsView::separate(device.x.data, device.y.data, host.z.data(), host.points()),
+                   TetsView::of(device.tets.data, host.cells())),
                InvalidArgumentError);
   EXPECT_TRUE(identical(gpu->render(), before));
 
   // Device arrays on a CPU context.
   InSituContext cpu({.backend = BackendKind::Cpu});
-  EXPECT_THROW(cpu.shareMesh(PointsView::separate(x.data, y.data, z.data, host.points()),
-                             TetsView::of(tets.data, host.cells())),
+  EXPECT_THROW(cpu.shareMesh(
+                   PointsView::separate(device.x.data, device.y.data, device.z.data, host.points()),
+                   TetsView::of(device.tets.data, host.cells())),
                UnsupportedError);
 }
 

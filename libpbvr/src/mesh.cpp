@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "core/tet_volume.hpp"
 #include "mesh_analysis.hpp"
 #include "pbvr/error.hpp"
 
@@ -99,16 +100,6 @@ MeshCheck validateMesh(const TetMeshView& mesh, std::string_view fieldName) {
 namespace detail {
 namespace {
 
-void checkArray(const ArrayView& array, const std::string& what, std::int64_t expectedCount) {
-  if (array.type != ValueType::Float32 && array.type != ValueType::Float64)
-    throw InvalidMeshError(what + ": values must be float or double");
-  if (array.count != expectedCount)
-    throw InvalidMeshError(what + " has " + std::to_string(array.count) + " values, expected " +
-                           std::to_string(expectedCount));
-  if (array.count > 0 && array.data == nullptr) throw InvalidMeshError(what + ": null pointer");
-  if (array.strideBytes < 0) throw InvalidMeshError(what + ": negative stride");
-}
-
 std::string pointName(std::int64_t point) {
   return "point " + std::to_string(point);
 }
@@ -119,6 +110,16 @@ bool fitsFloat(double value) {
 }
 
 }  // namespace
+
+void checkArray(const ArrayView& array, const std::string& what, std::int64_t expectedCount) {
+  if (array.type != ValueType::Float32 && array.type != ValueType::Float64)
+    throw InvalidMeshError(what + ": values must be float or double");
+  if (array.count != expectedCount)
+    throw InvalidMeshError(what + " has " + std::to_string(array.count) + " values, expected " +
+                           std::to_string(expectedCount));
+  if (array.count > 0 && array.data == nullptr) throw InvalidMeshError(what + ": null pointer");
+  if (array.strideBytes < 0) throw InvalidMeshError(what + ": negative stride");
+}
 
 void checkField(const FieldView& field, std::int64_t points) {
   checkArray(field.values, "field '" + field.name + "'", points);
@@ -178,28 +179,12 @@ MeshCheck analyzeMesh(const TetMeshView& mesh, std::string_view fieldName,
       p[corner][1] = mesh.points.y.at(v[corner]);
       p[corner][2] = mesh.points.z.at(v[corner]);
     }
-    double e[3][3];
-    double longestEdge2 = 0.0;
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) e[i][k] = p[i + 1][k] - p[0][k];
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
-        double d2 = 0.0;
-        for (int k = 0; k < 3; ++k) d2 += (p[j][k] - p[i][k]) * (p[j][k] - p[i][k]);
-        longestEdge2 = std::max(longestEdge2, d2);
-      }
-    const double signedVolume = (e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-                                 e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-                                 e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
-                                6.0;
-    const bool repeated = v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] ||
-                          v[1] == v[3] || v[2] == v[3];
-    const double longestEdge = std::sqrt(longestEdge2);
-    if (repeated || std::abs(signedVolume) <=
-                        kDegenerateRelativeVolume * longestEdge * longestEdge * longestEdge) {
+    const TetVolume tet = tetVolume(p, v);
+    if (tet.degenerate) {
       ++check.degenerateCells;
       continue;
     }
+    const double signedVolume = tet.signedVolume;
     if (signedVolume < 0.0) ++check.negativeCells;
     if (volumes != nullptr) (*volumes)[static_cast<std::size_t>(c)] = std::abs(signedVolume);
   }

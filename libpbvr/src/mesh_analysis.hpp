@@ -1,6 +1,7 @@
 // pbvr: mesh validation that also yields cell volumes (used by Scene).
 #pragma once
 
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -10,6 +11,10 @@ namespace pbvr::detail {
 
 /// validateMesh; when `volumes` is not null it receives |V| per cell in double
 /// (0 for degenerate cells).
+/// The checks of an array's type (float or double), count, pointer and
+/// stride that validateMesh makes; `what` names it in the message.
+void checkArray(const ArrayView& array, const std::string& what, std::int64_t expectedCount);
+
 /// The checks validateMesh makes of one field of a mesh of `points` points.
 void checkField(const FieldView& field, std::int64_t points);
 

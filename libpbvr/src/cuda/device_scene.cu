@@ -10,9 +10,11 @@
 #include <string>
 
 #include "allocation_failure.hpp"
+#include "core/tet_volume.hpp"
 #include "cuda/cuda_check.hpp"
 #include "cuda/device_buffer.hpp"
 #include "device_scene.hpp"
+#include "mesh_analysis.hpp"
 #include "pbvr/error.hpp"
 
 namespace pbvr::detail {
@@ -80,8 +82,8 @@ __global__ void tetsKernel(const void* in, bool is64, std::int64_t cells, std::i
 }
 
 /// |V| per cell in double from the caller's coordinates, 0 for degenerate
-/// cells: the arithmetic of the host's analyzeMesh (mesh.cpp), so that both
-/// call the same cells degenerate. counts[0]: degenerate, counts[1]: negative.
+/// cells (core/tet_volume.hpp, as the host's analyzeMesh). counts[0]: degenerate, counts[1]:
+/// negative.
 __global__ void volumeKernel(DeviceValues x, DeviceValues y, DeviceValues z,
                              const std::int32_t* tets, std::int64_t cells, double* volume,
                              unsigned long long* counts) {
@@ -95,29 +97,13 @@ __global__ void volumeKernel(DeviceValues x, DeviceValues y, DeviceValues z,
     p[k][1] = y.at(v[k]);
     p[k][2] = z.at(v[k]);
   }
-  double e[3][3];
-  double longestEdge2 = 0.0;
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) e[i][k] = p[i + 1][k] - p[0][k];
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) {
-      double d2 = 0.0;
-      for (int k = 0; k < 3; ++k) d2 += (p[j][k] - p[i][k]) * (p[j][k] - p[i][k]);
-      longestEdge2 = fmax(longestEdge2, d2);
-    }
-  const double signedVolume = (e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-                               e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-                               e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
-                              6.0;
-  const bool repeated =
-      v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] || v[2] == v[3];
-  const double longestEdge = sqrt(longestEdge2);
-  if (repeated ||
-      fabs(signedVolume) <= kDegenerateRelativeVolume * longestEdge * longestEdge * longestEdge) {
+  const TetVolume tet = tetVolume(p, v);
+  if (tet.degenerate) {
     atomicAdd(&counts[0], 1ull);
     volume[c] = 0.0;
     return;
   }
+  const double signedVolume = tet.signedVolume;
   if (signedVolume < 0.0) atomicAdd(&counts[1], 1ull);
   volume[c] = fabs(signedVolume);
 }
@@ -228,16 +214,6 @@ std::int64_t deviceFloats(const ArrayView& values, const std::string& what,
   return converted;
 }
 
-void checkViewShape(const ArrayView& array, const std::string& what, std::int64_t expected) {
-  if (array.type != ValueType::Float32 && array.type != ValueType::Float64)
-    throw InvalidMeshError(what + ": values must be float or double");
-  if (array.count != expected)
-    throw InvalidMeshError(what + " has " + std::to_string(array.count) + " values, expected " +
-                           std::to_string(expected));
-  if (array.data == nullptr) throw InvalidMeshError(what + ": null pointer");
-  if (array.strideBytes < 0) throw InvalidMeshError(what + ": negative stride");
-}
-
 }  // namespace
 
 Scene DeviceSceneBuilder::mesh(const PointsView& points, const TetsView& tets) {
@@ -249,9 +225,9 @@ Scene DeviceSceneBuilder::mesh(const PointsView& points, const TetsView& tets) {
     throw InvalidArgumentError(
         "meshes with more than 2^31 - 1 points or cells are not supported (the kernels index "
         "points with int32)");
-  checkViewShape(points.x, "x coordinates", n);
-  checkViewShape(points.y, "y coordinates", n);
-  checkViewShape(points.z, "z coordinates", n);
+  checkArray(points.x, "x coordinates", n);
+  checkArray(points.y, "y coordinates", n);
+  checkArray(points.z, "z coordinates", n);
   if (tets.type != ValueType::Int32 && tets.type != ValueType::Int64)
     throw InvalidMeshError("tet indices must be int32 or int64");
   if (tets.data == nullptr) throw InvalidMeshError("tet indices: null pointer");
@@ -328,7 +304,7 @@ Scene DeviceSceneBuilder::mesh(const PointsView& points, const TetsView& tets) {
 
 Scene DeviceSceneBuilder::withField(const Scene& mesh, const FieldView& field) {
   if (!mesh.onDevice()) throw InvalidArgumentError("withField needs a device scene");
-  checkViewShape(field.values, "field '" + field.name + "'", mesh.pointCount());
+  checkArray(field.values, "field '" + field.name + "'", mesh.pointCount());
   auto storage = std::make_shared<FieldStorage>();
   DeviceBuffer<unsigned long long> scratch;
   scratch.reserve(1);
