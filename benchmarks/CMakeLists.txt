@@ -2,6 +2,10 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE pbvr benchmark::benchmark)
+if(PBVR_WITH_CUDA)
+  # BM_InSituDeviceFrame allocates the solver's arrays in GPU memory itself.
+  target_link_libraries(bench_render PRIVATE CUDA::cudart_static)
+endif()
 target_compile_options(bench_render PRIVATE -Wall -Wextra -Wpedantic)
 # spx.inp lives beside the checkout; PBVR_DATA_DIR in the environment overrides it.
 target_compile_definitions(bench_render PRIVATE

@@ -14,11 +14,13 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "pbvr/camera.hpp"
+#include "pbvr/config.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/io.hpp"
 #include "pbvr/mesh_generators.hpp"
@@ -26,6 +28,11 @@
 #include "pbvr/renderer.hpp"
 #include "pbvr/scene.hpp"
 #include "pbvr/transfer_function.hpp"
+#if PBVR_HAVE_CUDA
+#include <cuda_runtime.h>
+
+#include "pbvr/insitu.hpp"
+#endif
 
 namespace pbvr {
 namespace {
@@ -256,6 +263,87 @@ void renderFrames(benchmark::State& state, const FrameCase& frameCase, BackendKi
   }
 }
 
+#if PBVR_HAVE_CUDA
+/// GPU memory for the in-situ frames' solver arrays, freed at scope exit.
+template <typename T>
+class SolverArray {
+ public:
+  explicit SolverArray(std::span<const T> host) {
+    if (cudaMalloc(&data_, host.size() * sizeof(T)) != cudaSuccess ||
+        cudaMemcpy(data_, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice) !=
+            cudaSuccess)
+      throw Error("bench_render: cudaMalloc/cudaMemcpy of the solver's arrays failed");
+  }
+  ~SolverArray() { cudaFree(data_); }
+  SolverArray(const SolverArray&) = delete;
+  SolverArray& operator=(const SolverArray&) = delete;
+  const T* data() const { return data_; }
+
+ private:
+  T* data_ = nullptr;
+};
+
+/// The in-situ frame of a solver whose arrays are in GPU memory: each frame
+/// shares the field anew (the solver's other buffer: an update validated and
+/// measured on the device) and renders it, the image left on the device.
+void renderInSituDevice(benchmark::State& state, const FrameCase& frameCase) {
+  try {
+    const Scene& scene = sceneFor(frameCase.mesh);
+    const std::int64_t points = scene.pointCount();
+    std::vector<float> second(scene.scalar().begin(), scene.scalar().end());
+    for (float& v : second) v = scene.scalarMin() + 0.98f * (v - scene.scalarMin());
+    const SolverArray<float> x(scene.px()), y(scene.py()), z(scene.pz());
+    const SolverArray<std::int32_t> tets(scene.tets());
+    const SolverArray<float> fields[2] = {SolverArray<float>(scene.scalar()),
+                                          SolverArray<float>(std::span<const float>(second))};
+    InSituContext context({.backend = BackendKind::Cuda});
+    RenderSettings settings;
+    settings.width = frameCase.width;
+    settings.height = frameCase.height;
+    settings.subpixelLevel = frameCase.subpixelLevel;
+    settings.particleBudget = frameCase.particles;
+    settings.imageMemory = ImageMemory::Device;
+    context.setSettings(settings);
+    TransferFunction tf = TransferFunction::preset(kPreset, kMaxOpacity);
+    tf.setRange(scene.scalarMin(), scene.scalarMax());
+    context.setTransferFunction(tf);
+    context.setCamera(Camera::frame(scene.bounds(),
+                                    static_cast<double>(frameCase.width) / frameCase.height,
+                                    kAzimuthDegrees, kElevationDegrees));
+    context.shareMesh(PointsView::separate(x.data(), y.data(), z.data(), points),
+                      TetsView::of(tets.data(), scene.cellCount()));
+    context.shareField("f", ArrayView::of(fields[0].data(), points));
+    context.render();  // untimed: allocations
+    FrameTotals totals;
+    double updateMs = 0.0, gpuMs = 0.0;
+    std::uint64_t uploaded = 0;
+    for (auto _ : state) {
+      const auto start = std::chrono::steady_clock::now();
+      context.shareField("f", ArrayView::of(fields[(totals.frames + 1) % 2].data(), points));
+      const auto shared = std::chrono::steady_clock::now();
+      context.render();
+      const auto end = std::chrono::steady_clock::now();
+      FrameStats stats = context.stats();
+      stats.totalMs = std::chrono::duration<double, std::milli>(end - start).count();
+      updateMs += std::chrono::duration<double, std::milli>(shared - start).count();
+      gpuMs += stats.gpuMs;
+      uploaded += stats.bytesUploaded;
+      state.SetIterationTime(stats.totalMs / 1000.0);
+      totals.add(stats);
+    }
+    state.SetLabel(context.stats().device);
+    totals.report(state, static_cast<double>(settings.particleBudget));
+    if (totals.frames > 0) {
+      state.counters["ms_update"] = updateMs / static_cast<double>(totals.frames);
+      state.counters["gpu_ms"] = gpuMs / static_cast<double>(totals.frames);
+      state.counters["bytes_uploaded"] = static_cast<double>(uploaded);  // all frames
+    }
+  } catch (const std::exception& error) {
+    state.SkipWithError(error.what());
+  }
+}
+#endif
+
 void registerFrame(const std::string& name, const FrameCase& frameCase, BackendKind backend) {
   auto* bench = benchmark::RegisterBenchmark(
       name.c_str(),
@@ -302,6 +390,18 @@ void registerAll() {
       frameCase.imageOnDevice = gpu;
       frameCase.fieldUpdate = true;
       registerFrame("BM_InSituFrame/" + frameCase.mesh + "/" + suffix, frameCase, backend);
+#if PBVR_HAVE_CUDA
+      if (gpu) {
+        // The solver's arrays in GPU memory: nothing is uploaded.
+        benchmark::RegisterBenchmark(
+            ("BM_InSituDeviceFrame/" + frameCase.mesh + "/cuda").c_str(),
+            [frameCase](benchmark::State& state) { renderInSituDevice(state, frameCase); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->MinWarmUpTime(kGpuWarmUpSeconds)
+            ->MinTime(kGpuMinTimeSeconds);
+      }
+#endif
     }
     // A TF transparent over the low part of the range: cells that stay below
     // it draw no candidates.
