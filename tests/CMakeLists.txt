@@ -13,6 +13,7 @@ add_executable(pbvr_tests
   test_cpu_binning.cpp
   test_cpu_simd.cpp
   test_emission.cpp
+  test_error_estimate.cpp
   test_image_metrics.cpp
   test_insitu.cpp
   test_io.cpp

@@ -165,11 +165,12 @@ TEST_F(OutOfMemory, RenderedImageAndTheProgressiveRunKeepsItsFrames) {
   ProgressiveRenderer progressive(BackendKind::Cpu);
   progressive.renderNext(scene, tf, camera, small);
   const Image firstFrame = progressive.average();
-  // The 64 KiB frame renders within 100 KiB; the new run's 128 KiB of sums do not.
+  // The 64 KiB frame renders within 100 KiB; the new run's 224 KiB of sums and
+  // squared deviations do not.
   EXPECT_EQ(outOfMemoryMessage(
                 [&] { return progressive.renderNext(scene, tf, camera, large).width; }, 100 << 10),
-            "the running mean of the 64x64 image (0 MiB) could not be allocated (out of host "
-            "memory)");
+            "the running mean and variance of the 64x64 image (0 MiB) could not be allocated (out "
+            "of host memory)");
   EXPECT_EQ(progressive.frameCount(), 1);
   EXPECT_EQ(progressive.average().pixels, firstFrame.pixels);
 }

@@ -1,10 +1,15 @@
 #include "pbvr/progressive.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "allocation_failure.hpp"
 #include "huge_pages.hpp"
+#include "pbvr/error.hpp"
 
 namespace pbvr {
 
@@ -38,22 +43,26 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
   if (restart) {
     // Room for the new run first: when it cannot be had, the run so far stays
     // as it was. No zero fill: the first frame's loop writes every sum.
-    if (4 * pixels > sum_.capacity() || pixels > average_.pixels.capacity()) {
+    if (4 * pixels > sum_.capacity() || 3 * pixels > m2_.capacity() ||
+        pixels > average_.pixels.capacity()) {
       detail::convertAllocationFailure(
-          "the running mean of the " + std::to_string(frame_.image.width) + "x" +
+          "the running mean and variance of the " + std::to_string(frame_.image.width) + "x" +
               std::to_string(frame_.image.height) + " image (" +
-              std::to_string((pixels * (4 * sizeof(double) + sizeof(Rgba))) >> 20) + " MiB)",
+              std::to_string((pixels * (7 * sizeof(double) + sizeof(Rgba))) >> 20) + " MiB)",
           [&] {
-            std::vector<double> sum;
+            std::vector<double> sum, m2;
             std::vector<Rgba> average;
             detail::resizeRewritten(sum, 4 * pixels);
+            detail::resizeRewritten(m2, 3 * pixels);
             detail::resizeRewritten(average, pixels);
             sum_.swap(sum);
+            m2_.swap(m2);
             average_.pixels.swap(average);
           });
     }
     frames_ = 0;
     detail::resizeRewritten(sum_, 4 * pixels);
+    detail::resizeRewritten(m2_, 3 * pixels);
     average_.width = frame_.image.width;
     average_.height = frame_.image.height;
     detail::resizeRewritten(average_.pixels, pixels);
@@ -67,15 +76,81 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
   ++frames_;
   const bool first = frames_ == 1;
   const double inverse = 1.0 / frames_;
+  const double previous = first ? 0.0 : 1.0 / (frames_ - 1);
+  double m2Total = 0.0;
   for (std::size_t i = 0; i < pixels; ++i) {
     const Rgba& p = frame_.image.pixels[i];
     double* s = &sum_[4 * i];
+    double* m2 = &m2_[3 * i];
     const double value[4] = {p.r, p.g, p.b, p.a};
+    // Welford's update of the squared deviations, from the means before and
+    // after this frame (stable where the mean is large and the noise small).
+    for (int k = 0; k < 3; ++k) {
+      const double before = first ? value[k] : value[k] - s[k] * previous;
+      const double after = value[k] - ((first ? 0.0 : s[k]) + value[k]) * inverse;
+      m2[k] = first ? 0.0 : m2[k] + before * after;
+      m2Total += m2[k];
+    }
     // 0.0 + v, not v: what adding to a zeroed sum gives (+0 for -0).
     for (int k = 0; k < 4; ++k) s[k] = (first ? 0.0 : s[k]) + value[k];
     average_.pixels[i] = {static_cast<float>(s[0] * inverse), static_cast<float>(s[1] * inverse),
                           static_cast<float>(s[2] * inverse), static_cast<float>(s[3] * inverse)};
   }
+  m2Total_ = m2Total;
+  frame_.stats.framesAccumulated = frames_;
+  frame_.stats.estimatedRmse = estimatedRmse();
+  return average_;
+}
+
+double ProgressiveRenderer::estimatedRmse() const {
+  if (frames_ < 2 || average_.pixels.empty()) return std::numeric_limits<double>::quiet_NaN();
+  // Per pixel and channel: variance m2 / (n - 1), the mean's variance / n.
+  const double n = frames_;
+  const double meanVariance = m2Total_ / ((n - 1.0) * n * 3.0 * average_.pixels.size());
+  return std::sqrt(std::max(meanVariance, 0.0));
+}
+
+const char* stopReasonName(StopReason reason) {
+  switch (reason) {
+    case StopReason::TargetError:
+      return "target_error";
+    case StopReason::TimeBudget:
+      return "time_budget";
+    case StopReason::Frames:
+      return "frames";
+  }
+  return "frames";
+}
+
+const Image& ProgressiveRenderer::renderUntil(const Scene& scene, const TransferFunction& tf,
+                                              const Camera& camera, const RenderSettings& settings,
+                                              const StopRule& rule, StopReason* reason) {
+  if (!std::isfinite(rule.targetRmse) || rule.targetRmse < 0.0)
+    throw InvalidArgumentError("the target error must be finite and >= 0");
+  if (!std::isfinite(rule.timeBudgetMs) || rule.timeBudgetMs < 0.0)
+    throw InvalidArgumentError("the time budget must be finite and >= 0 ms");
+  if (rule.maxFrames < 1) throw InvalidArgumentError("the frame limit must be >= 1");
+  const int minFrames = std::clamp(rule.minFrames, 2, rule.maxFrames < 2 ? 2 : rule.maxFrames);
+  const auto start = std::chrono::steady_clock::now();
+  StopReason stopped = StopReason::Frames;
+  for (;;) {
+    renderNext(scene, tf, camera, settings);
+    if (frames_ >= rule.maxFrames) break;
+    if (frames_ < minFrames) continue;
+    if (rule.targetRmse > 0.0 && estimatedRmse() < rule.targetRmse) {
+      stopped = StopReason::TargetError;
+      break;
+    }
+    const double elapsed =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (rule.timeBudgetMs > 0.0 && elapsed >= rule.timeBudgetMs) {
+      stopped = StopReason::TimeBudget;
+      break;
+    }
+  }
+  if (frames_ >= rule.maxFrames && rule.targetRmse > 0.0 && estimatedRmse() < rule.targetRmse)
+    stopped = StopReason::TargetError;
+  if (reason != nullptr) *reason = stopped;
   return average_;
 }
 

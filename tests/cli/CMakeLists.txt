@@ -42,7 +42,7 @@ set(_cli_options
     --no-stage-times
     --size --background --seed --backend --threads
     --azimuth --elevation --distance --eye --target --up --fov --orthographic --near --far
-    --density --unit-distance --frames --reference --reference-rays)
+    --density --unit-distance --frames --target-error --time-budget --reference --reference-rays)
 # ctest passes no list through one argument, so the list travels '|'-separated.
 string(REPLACE ";" "|" _cli_options_joined "${_cli_options}")
 add_test(NAME cli.help
@@ -121,6 +121,19 @@ add_test(NAME cli.render_reference
 set_tests_properties(cli.render_reference PROPERTIES
                      PASS_REGULAR_EXPRESSION "^pbvr-render: reference, 3072 rays, [0-9]+ segments")
 pbvr_cli_check_image(cli.render_opacity_frames ${_cli_dir}/opacity.pfm 32 24)
+# Render until the estimated error is below a target; the stats say what stopped it.
+add_test(NAME cli.render_target_error
+         COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/target.png --size 32x24 --backend cpu
+                 --density opacity --unit-distance 0.5 --particles 200k --target-error 0.02
+                 --stats=-)
+set_tests_properties(cli.render_target_error PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"estimated_rmse\":0\\.0(0|1)[0-9]*,\"stopped_by\":\"target_error\"")
+add_test(NAME cli.render_time_budget
+         COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/budget.png --size 32x24 --backend cpu
+                 --particles 200k --target-error 1e-9 --time-budget 50 --stats=-)
+set_tests_properties(cli.render_time_budget PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"stopped_by\":\"time_budget\"")
+pbvr_cli_check_image(cli.render_target_error ${_cli_dir}/target.png 32 24)
 pbvr_cli_check_image(cli.render_reference ${_cli_dir}/reference.pfm 32 24)
 # --info describes a mesh and renders nothing: no -o needed.
 add_test(NAME cli.info_spx COMMAND ${_cli_exe} --info ${_cli_spx})
@@ -178,6 +191,9 @@ pbvr_cli_error_test(unit_distance_zero 2 ${_cli_spx} ${_cli_out} --density opaci
 pbvr_cli_error_test(unit_distance_without_opacity 2 ${_cli_spx} ${_cli_out} --unit-distance 2)
 pbvr_cli_error_test(frames_zero 2 ${_cli_spx} ${_cli_out} --frames 0)
 pbvr_cli_error_test(reference_with_frames 2 ${_cli_spx} ${_cli_out} --reference --frames 2)
+pbvr_cli_error_test(target_error_zero 2 ${_cli_spx} ${_cli_out} --target-error 0)
+pbvr_cli_error_test(time_budget_word 2 ${_cli_spx} ${_cli_out} --time-budget soon)
+pbvr_cli_error_test(reference_with_target 2 ${_cli_spx} ${_cli_out} --reference --target-error 0.01)
 pbvr_cli_error_test(reference_pre 2 ${_cli_spx} ${_cli_out} --reference --classification pre)
 pbvr_cli_error_test(reference_with_stats 2 ${_cli_spx} ${_cli_out} --reference --stats -)
 pbvr_cli_error_test(reference_rays_alone 2 ${_cli_spx} ${_cli_out} --reference-rays 3)

@@ -32,12 +32,28 @@ TEST(StatsJson, KeysInTheDocumentedOrder) {
   const auto json = nlohmann::ordered_json::parse(pbvr::tools::statsJson(sampleStats()));
   std::vector<std::string> keys;
   for (const auto& item : json.items()) keys.push_back(item.key());
-  EXPECT_EQ(keys,
-            (std::vector<std::string>{
-                "backend", "device", "cells", "cells_skipped", "density", "expected_candidates",
-                "density_scale", "budget_capped", "budget_reused", "particles_generated",
-                "particles_culled", "particles_emitted", "particles_projected", "bytes_uploaded",
-                "bytes_downloaded", "bytes_converted", "gpu_ms", "ms", "total_ms"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"backend",
+                                            "device",
+                                            "cells",
+                                            "cells_skipped",
+                                            "density",
+                                            "expected_candidates",
+                                            "density_scale",
+                                            "budget_capped",
+                                            "budget_reused",
+                                            "particles_generated",
+                                            "particles_culled",
+                                            "particles_emitted",
+                                            "particles_projected",
+                                            "bytes_uploaded",
+                                            "bytes_downloaded",
+                                            "bytes_converted",
+                                            "gpu_ms",
+                                            "frames_accumulated",
+                                            "estimated_rmse",
+                                            "stopped_by",
+                                            "ms",
+                                            "total_ms"}));
   std::vector<std::string> stages;
   for (const auto& item : json["ms"].items()) stages.push_back(item.key());
   EXPECT_EQ(stages, (std::vector<std::string>{"generate", "project"}));

@@ -36,6 +36,10 @@ std::string statsJson(const FrameStats& stats) {
   json["bytes_downloaded"] = stats.bytesDownloaded;
   json["bytes_converted"] = stats.bytesConverted;
   json["gpu_ms"] = number(stats.gpuMs);
+  json["frames_accumulated"] = stats.framesAccumulated;
+  json["estimated_rmse"] = number(stats.estimatedRmse);
+  json["stopped_by"] =
+      stats.stoppedBy.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(stats.stoppedBy);
   nlohmann::ordered_json& ms = json["ms"] = nlohmann::ordered_json::object();
   for (const auto& [stage, milliseconds] : stats.stageMs) ms[stage] = number(milliseconds);
   json["total_ms"] = number(stats.totalMs);

@@ -4,7 +4,8 @@
 // backend, device, cells, cells_skipped, density, expected_candidates,
 // density_scale, budget_capped, budget_reused, particles_generated,
 // particles_culled, particles_emitted, particles_projected, bytes_uploaded,
-// bytes_downloaded, bytes_converted, gpu_ms, ms (stage name ->
+// bytes_downloaded, bytes_converted, gpu_ms, frames_accumulated,
+// estimated_rmse (null before 2 frames), stopped_by (null for one frame), ms (stage name ->
 // milliseconds, in pipeline order) and total_ms. JSON has no NaN or infinity:
 // those become null.
 #pragma once

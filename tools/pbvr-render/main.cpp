@@ -1,5 +1,6 @@
 // pbvr-render: renders a tetrahedral mesh file to a PNG from the command line.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -172,14 +173,19 @@ int run(const Options& options) {
   pbvr::FrameStats stats;
   if (options.frames > 1) {
     pbvr::ProgressiveRenderer progressive(options.backend);
-    double totalMs = 0.0;
-    for (int k = 0; k < options.frames; ++k) {
-      progressive.renderNext(scene, tf, camera, options.settings);
-      totalMs += progressive.lastStats().totalMs;
-    }
+    const auto start = std::chrono::steady_clock::now();
+    pbvr::StopReason reason = pbvr::StopReason::Frames;
+    progressive.renderUntil(scene, tf, camera, options.settings,
+                            {.targetRmse = options.targetError,
+                             .timeBudgetMs = options.timeBudgetMs,
+                             .maxFrames = options.frames},
+                            &reason);
     image = progressive.average();
     stats = progressive.lastStats();
-    stats.totalMs = totalMs;  // every frame; the stages are the last frame's
+    // Every frame's; the stages are the last frame's.
+    stats.totalMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    stats.stoppedBy = pbvr::stopReasonName(reason);
   } else {
     pbvr::Renderer renderer(options.backend);
     pbvr::Frame frame = renderer.render(scene, tf, camera, options.settings);
@@ -197,8 +203,8 @@ int run(const Options& options) {
         "-> %s\n",
         s.backend.c_str(), s.device.c_str(), static_cast<long long>(s.cells),
         static_cast<unsigned long long>(s.particlesGenerated),
-        static_cast<unsigned long long>(s.particlesEmitted), options.frames,
-        options.frames == 1 ? "" : "s", s.totalMs, options.outputPath.c_str());
+        static_cast<unsigned long long>(s.particlesEmitted), s.framesAccumulated,
+        s.framesAccumulated == 1 ? "" : "s", s.totalMs, options.outputPath.c_str());
   }
   return 0;
 }

@@ -273,9 +273,28 @@ const std::vector<OptionSpec>& optionTable() {
            if (!(o.settings.unitDistance > 0.0)) throwBadValue(option, value, "a number > 0");
          }},
         {accuracy, "--frames", "", "N",
-         "average N frames with seeds seed, seed+1, ... (default: 1)",
+         "average N frames with seeds seed, seed+1, ...; with --target-error or --time-budget "
+         "at most N (default: 1, or 100000 with those)",
          [](Options& o, std::string_view option, std::string_view value) {
            o.frames = parseIntegerInRange(option, value, 1, 1000000);
+           o.framesSet = true;
+         }},
+        {accuracy, "--target-error", "", "E",
+         "average frames until the estimated RMSE of the mean image (over R, G, B, from each "
+         "pixel's variance over the frames; trusted from 4 frames) is below E > 0; the stats "
+         "say what stopped the loop (default: off)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           o.targetError = parseDouble(option, value, "a number > 0");
+           if (!(o.targetError > 0.0) || !std::isfinite(o.targetError))
+             throwBadValue(option, value, "a number > 0");
+         }},
+        {accuracy, "--time-budget", "", "MS",
+         "average frames until they took MS > 0 milliseconds (at least 4 frames); with "
+         "--target-error, whichever comes first (default: off)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           o.timeBudgetMs = parseDouble(option, value, "a number > 0");
+           if (!(o.timeBudgetMs > 0.0) || !std::isfinite(o.timeBudgetMs))
+             throwBadValue(option, value, "a number > 0");
          }},
         {accuracy, "--reference", "", "",
          "write the exact expected image (emission-absorption integral of the chosen density "
@@ -371,6 +390,8 @@ void checkCombinations(const Options& options, const std::vector<std::string_vie
     throw UsageError("--reference-rays applies to --reference");
   if (options.reference) {
     if (options.frames > 1) throw UsageError("--frames and --reference exclude each other");
+    if (options.targetError > 0.0 || options.timeBudgetMs > 0.0)
+      throw UsageError("--target-error and --time-budget do not apply to --reference");
     if (!options.statsPath.empty())
       throw UsageError("--stats describes PBVR frames and does not apply to --reference");
     if (options.settings.classification != Classification::Post)
@@ -439,6 +460,9 @@ Options parseOptions(int argc, const char* const* argv) {
   if (options.settings.density == DensityModel::OpacityCorrect && !contains(seen, "--particles"))
     options.settings.particleBudget = kDefaultOpacityCap;
   checkCombinations(options, seen, commandLine.positionals());
+  // A loop that stops on the error or the time: the frame count is its limit.
+  if ((options.targetError > 0.0 || options.timeBudgetMs > 0.0) && !options.framesSet)
+    options.frames = 100000;
   options.meshPath = commandLine.positionals().front();
   return options;
 }

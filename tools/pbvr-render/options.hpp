@@ -61,6 +61,11 @@ struct Options {
 
   /// Frames averaged with consecutive seeds (ProgressiveRenderer), >= 1.
   int frames = 1;
+  bool framesSet = false;
+  /// --target-error: average frames until the estimated RMSE is below it (0: off).
+  double targetError = 0.0;
+  /// --time-budget: average frames until they took this many ms (0: off).
+  double timeBudgetMs = 0.0;
   /// Write the exact reference image (renderReference) instead of PBVR's.
   bool reference = false;
   /// Reference: rays per pixel = referenceRays^2.

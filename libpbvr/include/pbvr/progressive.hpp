@@ -21,6 +21,23 @@
 
 namespace pbvr {
 
+/// When ProgressiveRenderer::renderUntil stops: the first rule met.
+struct StopRule {
+  /// Stop once the estimated RMSE is below this (0: no such rule). The
+  /// estimate is trusted from minFrames frames on.
+  double targetRmse = 0.0;
+  /// Stop once the frames of this call took this many milliseconds
+  /// (0: no such rule); at least minFrames frames are rendered.
+  double timeBudgetMs = 0.0;
+  /// At most this many frames in the run (>= 1).
+  int maxFrames = 1;
+  int minFrames = 4;
+};
+
+enum class StopReason { TargetError, TimeBudget, Frames };
+/// "target_error", "time_budget", "frames".
+const char* stopReasonName(StopReason reason);
+
 class ProgressiveRenderer {
  public:
   explicit ProgressiveRenderer(BackendKind kind = BackendKind::Auto);
@@ -30,8 +47,22 @@ class ProgressiveRenderer {
   const Image& renderNext(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                           const RenderSettings& settings);
 
+  /// Renders frames until `rule` stops it (a changed input restarts the run
+  /// first, as renderNext does); returns the mean. Throws InvalidArgumentError
+  /// for a negative or non-finite target or budget, or maxFrames < 1.
+  const Image& renderUntil(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                           const RenderSettings& settings, const StopRule& rule,
+                           StopReason* reason = nullptr);
+
   /// Frames averaged in the current run (0 after construction or reset()).
   int frameCount() const { return frames_; }
+  /// The estimated RMSE of average() against its expected image: the square
+  /// root of the mean over pixels and R, G, B of variance / frames, each
+  /// pixel's variance over the run's frames. NaN before 2 frames. What it
+  /// does not include: paper mode's model bias against the exact integral,
+  /// the Gaussian's blur (it estimates the smoothed image's noise), and the
+  /// budget's cap in opacity mode when it binds (FrameStats::densityScale).
+  double estimatedRmse() const;
   /// The mean of the run (empty before the first frame).
   const Image& average() const { return average_; }
   /// The statistics of the last frame rendered.
@@ -48,8 +79,10 @@ class ProgressiveRenderer {
   Renderer renderer_;
   Frame frame_;
   std::vector<double> sum_;  // RGBA per pixel
+  std::vector<double> m2_;   // RGB per pixel: sum of squared deviations (Welford)
   Image average_;
   int frames_ = 0;
+  double m2Total_ = 0.0;  // the sum of m2_, updated with it
   // The inputs of the current run.
   std::uint64_t sceneId_ = 0;
   std::vector<Rgba> tfTable_;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,6 +46,16 @@ struct FrameStats {
   /// CUDA backend: the frame's GPU time, from events at its start and end in
   /// its stream (0 on the CPU).
   double gpuMs = 0.0;
+  /// Progressive frames (ProgressiveRenderer): the frames averaged so far,
+  /// and the estimated RMSE of their mean image against its expected image
+  /// over R, G and B (the standard error of the mean, from each pixel's
+  /// variance over the frames); NaN before 2 frames. 1 and NaN for a frame
+  /// alone.
+  int framesAccumulated = 1;
+  double estimatedRmse = std::numeric_limits<double>::quiet_NaN();
+  /// What ended a render-until loop: "target_error", "time_budget" or
+  /// "frames"; empty for frames rendered one at a time.
+  std::string stoppedBy;
   /// Milliseconds per stage, in pipeline order (stage names are backend specific).
   std::vector<std::pair<std::string, double>> stageMs;
   double totalMs = 0.0;
