@@ -103,7 +103,7 @@ TEST(RenderUntil, StopsAtTheTargetErrorTheTimeBudgetOrTheFrameLimit) {
   timed.renderUntil(s.scene, s.tf, s.camera, s.settings,
                     {.targetRmse = 1e-6, .timeBudgetMs = 30.0, .maxFrames = 100000}, &reason);
   EXPECT_EQ(reason, StopReason::TimeBudget);
-  EXPECT_GE(timed.frameCount(), 4);
+  EXPECT_GE(timed.frameCount(), 2);
   EXPECT_LT(timed.frameCount(), 100000);
   EXPECT_STREQ(stopReasonName(StopReason::TargetError), "target_error");
 

@@ -133,17 +133,19 @@ const Image& ProgressiveRenderer::renderUntil(const Scene& scene, const Transfer
   const int minFrames = std::clamp(rule.minFrames, 2, rule.maxFrames < 2 ? 2 : rule.maxFrames);
   const auto start = std::chrono::steady_clock::now();
   StopReason stopped = StopReason::Frames;
-  for (;;) {
+  for (int rendered = 1;; ++rendered) {
     renderNext(scene, tf, camera, settings);
     if (frames_ >= rule.maxFrames) break;
-    if (frames_ < minFrames) continue;
-    if (rule.targetRmse > 0.0 && estimatedRmse() < rule.targetRmse) {
+    if (rule.targetRmse > 0.0 && frames_ >= minFrames && estimatedRmse() < rule.targetRmse) {
       stopped = StopReason::TargetError;
       break;
     }
+    // The time rule from 2 frames on (an estimate exists): stop before a
+    // frame that would, at the mean frame time so far, end past the budget.
     const double elapsed =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (rule.timeBudgetMs > 0.0 && elapsed >= rule.timeBudgetMs) {
+    if (rule.timeBudgetMs > 0.0 && frames_ >= 2 &&
+        elapsed + elapsed / rendered > rule.timeBudgetMs) {
       stopped = StopReason::TimeBudget;
       break;
     }

@@ -188,7 +188,7 @@ pbvr_cli_error_test(unwritable_stats 1
                     ${_cli_spx} ${_cli_out} --stats ${_cli_dir}/no/such/dir/stats.json)
 pbvr_cli_error_test(density 2 ${_cli_spx} ${_cli_out} --density exact)
 pbvr_cli_error_test(unit_distance_zero 2 ${_cli_spx} ${_cli_out} --density opacity --unit-distance 0)
-pbvr_cli_error_test(unit_distance_without_opacity 2 ${_cli_spx} ${_cli_out} --unit-distance 2)
+pbvr_cli_error_test(unit_distance_with_paper 2 ${_cli_spx} ${_cli_out} --density paper --unit-distance 2)
 pbvr_cli_error_test(frames_zero 2 ${_cli_spx} ${_cli_out} --frames 0)
 pbvr_cli_error_test(reference_with_frames 2 ${_cli_spx} ${_cli_out} --reference --frames 2)
 pbvr_cli_error_test(target_error_zero 2 ${_cli_spx} ${_cli_out} --target-error 0)

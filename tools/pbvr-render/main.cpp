@@ -156,7 +156,8 @@ int writeReference(const Options& options, const pbvr::Scene& scene,
   return 0;
 }
 
-int run(const Options& options) {
+int run(const Options& parsed) {
+  Options options = parsed;
   if (options.info) {
     std::cout << pbvr::cli::meshInfo(options);
     return 0;
@@ -164,6 +165,15 @@ int run(const Options& options) {
   pbvr::TransferFunction tf = loadTransferFunction(options);
   const pbvr::TetMesh mesh = pbvr::cli::loadMesh(options);
   const pbvr::Scene scene(mesh.view(), chooseField(options, mesh));
+  if (options.unitDistanceFromMesh) {
+    // As ParaView's scalar opacity unit distance: the mesh's size over the
+    // cube root of its cell count, about one cell across.
+    const pbvr::Bounds& b = scene.bounds();
+    const double diagonal =
+        std::hypot(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
+    options.settings.unitDistance =
+        diagonal / std::cbrt(static_cast<double>(std::max<std::int64_t>(scene.cellCount(), 1)));
+  }
   setRange(tf, options, scene);
   const pbvr::Camera camera = makeCamera(options, scene);
 

@@ -36,6 +36,8 @@ using tools::throwBadValue;
 // budget only caps it: a cap that binds biases the image, so the default is
 // one that only a runaway setting (a tiny unit distance) reaches.
 constexpr std::uint64_t kDefaultOpacityCap = 1'000'000'000;
+constexpr double kDefaultTargetError = 0.01;
+constexpr double kDefaultTimeBudgetMs = 500.0;
 
 Vec3 parseVec3(std::string_view option, std::string_view text) {
   const std::vector<double> v = parseNumberList(option, text, 3, "X,Y,Z");
@@ -253,7 +255,8 @@ const std::vector<OptionSpec>& optionTable() {
         {accuracy, "--density", "", "paper|opacity",
          "paper: the seed's p_cell = V/V_grid * p_max, kept with the TF opacity; opacity: the TF "
          "opacity is reached over --unit-distance and the density follows the view, so the "
-         "expected image is the volume rendering integral (--particles caps it) (default: paper)",
+         "expected image is the volume rendering integral (--particles caps it) (default: opacity, "
+         "with the unit distance taken from the mesh)",
          [](Options& o, std::string_view option, std::string_view value) {
            if (value == "paper") {
              o.settings.density = DensityModel::Paper;
@@ -265,8 +268,8 @@ const std::vector<OptionSpec>& optionTable() {
          }},
         {accuracy, "--unit-distance", "", "D",
          "with --density opacity: the world length over which a TF opacity is reached, > 0 "
-         "(default: " +
-             numberText(defaults.unitDistance) + ")",
+         "(default: the mesh's diagonal / cbrt(cells), about one cell across, as ParaView's "
+         "scalar opacity unit distance)",
          [](Options& o, std::string_view option, std::string_view value) {
            o.settings.unitDistance = parseDouble(option, value, "a number > 0");
            o.unitDistanceSet = true;
@@ -274,7 +277,8 @@ const std::vector<OptionSpec>& optionTable() {
          }},
         {accuracy, "--frames", "", "N",
          "average N frames with seeds seed, seed+1, ...; with --target-error or --time-budget "
-         "at most N (default: 1, or 100000 with those)",
+         "at most N (default: frames until the estimated error is 0.01 or 500 ms have passed; "
+         "with --target-error or --time-budget alone, at most 100000)",
          [](Options& o, std::string_view option, std::string_view value) {
            o.frames = parseIntegerInRange(option, value, 1, 1000000);
            o.framesSet = true;
@@ -282,15 +286,18 @@ const std::vector<OptionSpec>& optionTable() {
         {accuracy, "--target-error", "", "E",
          "average frames until the estimated RMSE of the mean image (over R, G, B, from each "
          "pixel's variance over the frames; trusted from 4 frames) is below E > 0; the stats "
-         "say what stopped the loop (default: off)",
+         "say what stopped the loop (default: 0.01 when none of --frames, --target-error and "
+         "--time-budget is given)",
          [](Options& o, std::string_view option, std::string_view value) {
            o.targetError = parseDouble(option, value, "a number > 0");
            if (!(o.targetError > 0.0) || !std::isfinite(o.targetError))
              throwBadValue(option, value, "a number > 0");
          }},
         {accuracy, "--time-budget", "", "MS",
-         "average frames until they took MS > 0 milliseconds (at least 4 frames); with "
-         "--target-error, whichever comes first (default: off)",
+         "average frames while the next one, at the mean frame time, would end within MS > 0 "
+         "milliseconds (at least 2 frames); with "
+         "--target-error, whichever comes first (default: 500 when none of --frames, "
+         "--target-error and --time-budget is given)",
          [](Options& o, std::string_view option, std::string_view value) {
            o.timeBudgetMs = parseDouble(option, value, "a number > 0");
            if (!(o.timeBudgetMs > 0.0) || !std::isfinite(o.timeBudgetMs))
@@ -457,6 +464,18 @@ Options parseOptions(int argc, const char* const* argv) {
   }
   commandLine.parse(argc, argv);
   if (options.help || options.version) return options;
+  // The defaults a bare command line gets (docs/defaults.md): the
+  // opacity-correct model over a unit distance taken from the mesh, and
+  // frames until the estimated error is 0.01 or 500 ms have passed. The
+  // seed's paper model is --density paper.
+  if (!contains(seen, "--density")) options.settings.density = DensityModel::OpacityCorrect;
+  options.unitDistanceFromMesh =
+      options.settings.density == DensityModel::OpacityCorrect && !options.unitDistanceSet;
+  if (!options.reference && !contains(seen, "--frames") && !contains(seen, "--target-error") &&
+      !contains(seen, "--time-budget")) {
+    options.targetError = kDefaultTargetError;
+    options.timeBudgetMs = kDefaultTimeBudgetMs;
+  }
   if (options.settings.density == DensityModel::OpacityCorrect && !contains(seen, "--particles"))
     options.settings.particleBudget = kDefaultOpacityCap;
   checkCombinations(options, seen, commandLine.positionals());

@@ -62,6 +62,9 @@ struct Options {
   /// Frames averaged with consecutive seeds (ProgressiveRenderer), >= 1.
   int frames = 1;
   bool framesSet = false;
+  /// The opacity-correct model (the default) without --unit-distance: the
+  /// unit distance is taken from the mesh (its diagonal / cbrt(cells)).
+  bool unitDistanceFromMesh = false;
   /// --target-error: average frames until the estimated RMSE is below it (0: off).
   double targetError = 0.0;
   /// --time-budget: average frames until they took this many ms (0: off).

@@ -23,11 +23,12 @@ namespace pbvr {
 
 /// When ProgressiveRenderer::renderUntil stops: the first rule met.
 struct StopRule {
-  /// Stop once the estimated RMSE is below this (0: no such rule). The
-  /// estimate is trusted from minFrames frames on.
+  /// Stop once the estimated RMSE is below this (0: no such rule), checked
+  /// from minFrames frames on (where the estimate is trusted).
   double targetRmse = 0.0;
-  /// Stop once the frames of this call took this many milliseconds
-  /// (0: no such rule); at least minFrames frames are rendered.
+  /// Stop before a frame that would end past this many milliseconds after
+  /// the call's start, at the mean frame time so far (0: no such rule); at
+  /// least 2 frames, so that there is an estimate.
   double timeBudgetMs = 0.0;
   /// At most this many frames in the run (>= 1).
   int maxFrames = 1;
