@@ -216,7 +216,7 @@ void run(const Options& o) {
   if (!o.csv.empty()) csvFile.open(o.csv);
   const std::string header =
       "mesh,backend,device,mode,particles,level,frames,frame_ms,total_ms,generated,capped,"
-      "rmse,psnr,bias,max_abs,own_rmse,own_bias";
+      "rmse,psnr,bias,max_abs,own_rmse,own_bias,estimated_rmse";
   std::cout << header << '\n';
   if (csvFile) csvFile << header << '\n';
 
@@ -241,12 +241,14 @@ void run(const Options& o) {
       const FrameStats& stats = progressive.lastStats();
       const double perFrame = median(frameMs);
       char row[512];
-      std::snprintf(
-          row, sizeof row, "%s,%s,%s,%s,%llu,%d,%d,%.4f,%.4f,%llu,%d,%.6g,%.4f,%.6g,%.6g,%.6g,%.6g",
-          o.label.c_str(), stats.backend.c_str(), stats.device.c_str(), mode.c_str(),
-          static_cast<unsigned long long>(budget), settings.subpixelLevel, frames, perFrame,
-          perFrame * frames, static_cast<unsigned long long>(stats.particlesGenerated),
-          stats.budgetCapped() ? 1 : 0, e.rmse, e.psnr, e.bias, e.maxAbs, self.rmse, self.bias);
+      std::snprintf(row, sizeof row,
+                    "%s,%s,%s,%s,%llu,%d,%d,%.4f,%.4f,%llu,%d,%.6g,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g",
+                    o.label.c_str(), stats.backend.c_str(), stats.device.c_str(), mode.c_str(),
+                    static_cast<unsigned long long>(budget), settings.subpixelLevel, frames,
+                    perFrame, perFrame * frames,
+                    static_cast<unsigned long long>(stats.particlesGenerated),
+                    stats.budgetCapped() ? 1 : 0, e.rmse, e.psnr, e.bias, e.maxAbs, self.rmse,
+                    self.bias, progressive.estimatedRmse());
       std::cout << row << std::endl;
       if (csvFile) csvFile << row << '\n';
     }
