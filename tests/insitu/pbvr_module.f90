@@ -29,6 +29,8 @@ module pbvr
     real(c_double) :: gpu_ms
     integer(c_int64_t) :: particle_budget
     real(c_double) :: render_ms, solver_ms, interval_ms, target_ms, share
+    real(c_double) :: estimated_rmse
+    integer(c_int32_t) :: stopped_by
   end type
 
   ! The C enums are ints: the status comes back as integer(c_int).

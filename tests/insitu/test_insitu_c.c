@@ -248,6 +248,7 @@ static void invalidCalls(void) {
     CHECK(pbvr_set_camera(ctx, eye, eye, up, 30.0) == PBVR_STATUS_INVALID_ARGUMENT);
   }
   CHECK(pbvr_write_png(ctx, NULL) == PBVR_STATUS_INVALID_ARGUMENT);
+  CHECK(pbvr_set_target_error(ctx, 0.01, 0.0, 10) == PBVR_STATUS_INVALID_ARGUMENT); /* no run */
 
   /* After all that, the context works and kept its settings. */
   renderInto(ctx, packed, &stats);
@@ -313,9 +314,25 @@ static void progressive(void) {
   renderInto(ctx, packed, &stats);
   renderInto(ctx, packed, &stats);
   CHECK(stats.frames_averaged == 3);
+  CHECK(stats.estimated_rmse > 0.0);
   CHECK_OK(pbvr_update_field(ctx, "f")); /* new values: a new run */
   renderInto(ctx, packed, &stats);
   CHECK(stats.frames_averaged == 1);
+  CHECK(stats.estimated_rmse != stats.estimated_rmse); /* NaN: one frame */
+  /* Render until: one call averages frames to the target, or the limit. */
+  CHECK_OK(pbvr_set_target_error(ctx, 0.05, 0.0, 1000));
+  renderInto(ctx, packed, &stats);
+  CHECK(stats.stopped_by == 1);
+  CHECK(stats.estimated_rmse < 0.05);
+  CHECK(stats.frames_averaged >= 4);
+  CHECK_OK(pbvr_set_target_error(ctx, 1e-9, 0.0, 3)); /* 3 more frames of the same run */
+  {
+    const int32_t before = stats.frames_averaged;
+    renderInto(ctx, packed, &stats);
+    CHECK(stats.stopped_by == 3);
+    CHECK(stats.frames_averaged == before + 3);
+  }
+  CHECK(pbvr_set_target_error(ctx, -1.0, 0.0, 10) == PBVR_STATUS_INVALID_ARGUMENT);
   CHECK_OK(pbvr_context_destroy(ctx));
 }
 

@@ -120,6 +120,12 @@ class InSituContext {
   /// limits set. With progressive frames, a budget change restarts the run.
   void setTimeBudget(const TimeBudget& budget);
   const InSituFrameReport& report() const { return report_; }
+  /// Progressive contexts: each render() averages frames until `rule` stops
+  /// it (ProgressiveRenderer::renderUntil: a target error, a time budget, a
+  /// frame limit); while the field and view stay, later calls refine the
+  /// same run. Default: one frame a call. Throws InvalidArgumentError without
+  /// InSituOptions::progressive or for a bad rule.
+  void setStopRule(const StopRule& rule);
   const RenderSettings& settings() const { return settings_; }
 
   /// Renders a frame of the selected field. Throws InvalidArgumentError when
@@ -170,10 +176,12 @@ class InSituContext {
   RenderSettings settings_;
   std::int64_t pendingConverted_ = 0;  // bytes converted since the last frame
   TimeBudget timeBudget_;
+  std::optional<StopRule> stopRule_;
   std::unique_ptr<detail::TimeBudgetController> controller_;
   InSituFrameReport report_;
   std::optional<std::chrono::steady_clock::time_point> lastFrameStart_, lastFrameEnd_;
   bool inFlight_ = false;
+  std::string stoppedBy_;
 };
 
 }  // namespace pbvr

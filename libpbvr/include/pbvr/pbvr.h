@@ -136,6 +136,14 @@ pbvr_status pbvr_set_transfer_function(pbvr_context ctx, const float* rgba, int3
  * frames. Both 0: off. GPU time on CUDA, wall time on the CPU. */
 pbvr_status pbvr_set_time_budget(pbvr_context ctx, double ms_per_frame, double share);
 
+/* Progressive contexts (PBVR_PROGRESSIVE): each pbvr_render averages frames
+ * until the estimated RMSE is below target_rmse (from 4 frames), or the next
+ * frame would end past time_budget_ms, or max_frames more frames (0 for each:
+ * no such rule; max_frames >= 1); while the field and view stay, the next
+ * call refines the same run. */
+pbvr_status pbvr_set_target_error(pbvr_context ctx, double target_rmse, double time_budget_ms,
+                                  int32_t max_frames);
+
 /* Renders a frame of the selected field (synchronous). */
 pbvr_status pbvr_render(pbvr_context ctx);
 /* Asynchronous (CUDA): returns once the frame is enqueued; it starts on the
@@ -180,6 +188,11 @@ typedef struct pbvr_frame_stats {
   double interval_ms;       /* wall time from the previous frame's start to this one's */
   double target_ms;         /* what the controller aimed at; 0 without a budget */
   double share;             /* render_ms / interval_ms */
+  /* Progressive contexts: the estimated RMSE of the mean image (NaN before 2
+   * frames), and what stopped pbvr_set_target_error's loop: 0 none, 1 the
+   * target error, 2 the time budget, 3 the frame limit. */
+  double estimated_rmse;
+  int32_t stopped_by;
 } pbvr_frame_stats;
 
 pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats);

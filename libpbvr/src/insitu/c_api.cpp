@@ -295,6 +295,14 @@ pbvr_status pbvr_set_time_budget(pbvr_context ctx, double ms_per_frame, double s
   });
 }
 
+pbvr_status pbvr_set_target_error(pbvr_context ctx, double target_rmse, double time_budget_ms,
+                                  int32_t max_frames) {
+  return onContext(ctx, "pbvr_set_target_error", [&](InSituContext& context) {
+    context.setStopRule(
+        {.targetRmse = target_rmse, .timeBudgetMs = time_budget_ms, .maxFrames = max_frames});
+  });
+}
+
 pbvr_status pbvr_render(pbvr_context ctx) {
   return onContext(ctx, "pbvr_render", [&](InSituContext& context) { context.render(); });
 }
@@ -386,6 +394,11 @@ pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats) {
     stats->interval_ms = report.intervalMs;
     stats->target_ms = report.targetMs;
     stats->share = report.share;
+    stats->estimated_rmse = s.estimatedRmse;
+    stats->stopped_by = s.stoppedBy == "target_error"  ? 1
+                        : s.stoppedBy == "time_budget" ? 2
+                        : s.stoppedBy == "frames"      ? 3
+                                                       : 0;
   });
 }
 

@@ -143,6 +143,18 @@ void InSituContext::setSettings(const RenderSettings& settings) {
   if (controller_) controller_->setMaximum(settings.particleBudget);
 }
 
+void InSituContext::setStopRule(const StopRule& rule) {
+  if (!progressive_)
+    throw InvalidArgumentError(
+        "a stop rule needs a progressive context (InSituOptions::progressive)");
+  if (!std::isfinite(rule.targetRmse) || rule.targetRmse < 0.0 ||
+      !std::isfinite(rule.timeBudgetMs) || rule.timeBudgetMs < 0.0 || rule.maxFrames < 1)
+    throw InvalidArgumentError(
+        "stop rule: the target error and time budget must be finite and >= 0, the frame limit "
+        ">= 1");
+  stopRule_ = rule;
+}
+
 void InSituContext::setTimeBudget(const TimeBudget& budget) {
   if (!std::isfinite(budget.msPerFrame) || budget.msPerFrame < 0.0)
     throw InvalidArgumentError("time budget: msPerFrame " + std::to_string(budget.msPerFrame) +
@@ -189,7 +201,16 @@ void InSituContext::renderAsync(void* waitEvent) {
   report_.particleBudget = settings.particleBudget;
   if (progressive_) {
     // The running mean needs each frame's image: progressive frames are synchronous.
-    progressive_->renderNext(*scene_, tf, camera, settings);
+    StopReason reason = StopReason::Frames;
+    if (stopRule_) {
+      // The frames continue the run while nothing changed: a later call refines it.
+      StopRule rule = *stopRule_;
+      rule.maxFrames = progressive_->frameCount() + stopRule_->maxFrames;
+      progressive_->renderUntil(*scene_, tf, camera, settings, rule, &reason);
+      stoppedBy_ = stopReasonName(reason);
+    } else {
+      progressive_->renderNext(*scene_, tf, camera, settings);
+    }
   } else {
     renderer_.renderAsync(*scene_, tf, camera, settings, frame_, waitEvent);
   }
@@ -206,6 +227,7 @@ void InSituContext::waitFrame() {
   inFlight_ = false;
   if (progressive_) {
     stats_ = progressive_->lastStats();
+    stats_.stoppedBy = stopRule_ ? stoppedBy_ : "";
   } else {
     renderer_.finishFrame();
     stats_ = frame_.stats;
