@@ -286,6 +286,36 @@ void run(const Options& o) {
   depth.particleBudget = 1ull << 36;
   depth.depthEnhancement = true;
   sweepFrames(depth, "opacity+depth", 0, truth);
+
+  // The loop a user gets (pbvr-render --target-error): frames until the
+  // estimated RMSE is below each target, timed whole, and the true RMSE then.
+  const std::string targetHeader =
+      "mesh,backend,device,mode,level,target,frames,total_ms,estimated_rmse,rmse,stopped_by";
+  // (stdout only: the CSV keeps one table for error_vs_time_report.py)
+  std::cout << targetHeader << '\n';
+  for (const double target : {0.02, 0.01, 0.005}) {
+    RenderSettings settings = base;
+    settings.density = DensityModel::OpacityCorrect;
+    settings.subpixelLevel = o.levels.front();
+    settings.particleBudget = 1ull << 36;
+    ProgressiveRenderer run(o.backend);
+    run.renderNext(scene, tf, camera, settings);  // warm-up (uploads, allocations)
+    run.reset();
+    StopReason reason = StopReason::Frames;
+    const auto start = std::chrono::steady_clock::now();
+    const Image& average =
+        run.renderUntil(scene, tf, camera, settings,
+                        {.targetRmse = target, .maxFrames = o.maxFrames * 64}, &reason);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const FrameStats& stats = run.lastStats();
+    char row[512];
+    std::snprintf(row, sizeof row, "%s,%s,%s,opacity,%d,%g,%d,%.4f,%.6g,%.6g,%s", o.label.c_str(),
+                  stats.backend.c_str(), stats.device.c_str(), settings.subpixelLevel, target,
+                  run.frameCount(), ms, run.estimatedRmse(), compareImages(average, truth).rmse,
+                  stopReasonName(reason));
+    std::cout << row << std::endl;
+  }
 }
 
 }  // namespace
