@@ -28,6 +28,7 @@
 #include "cli_numbers.hpp"
 #include "cli_text.hpp"
 #include "command_line.hpp"
+#include "pbvr/mesh_generators.hpp"
 #include "pbvr/pbvr.hpp"
 
 namespace pbvr {
@@ -51,7 +52,7 @@ struct Options {
 };
 
 constexpr std::string_view kUsage =
-    "Usage: bench_error_vs_time --mesh FILE [--field NAME] [--label NAME] [--tf PRESET]\n"
+    "Usage: bench_error_vs_time --mesh FILE|graded:N [--field NAME] [--label NAME] [--tf PRESET]\n"
     "  [--opacity A] [--unit-distance D] [--size WxH] [--azimuth DEG] [--elevation DEG]\n"
     "  [--backend cpu|cuda|auto] [--levels 1,2,4] [--particles 1000000,4000000]\n"
     "  [--max-frames N] [--reference-rays N] [--cache-dir DIR] [--csv FILE]\n"
@@ -195,7 +196,13 @@ class References {
 };
 
 void run(const Options& o) {
-  const TetMesh mesh = readMesh(o.mesh);
+  // graded:N: the generated box of N^3 cubes whose volumes span 4 decades
+  // (bench_render's rfa and dragon stand-ins are graded:21 and graded:46).
+  const TetMesh mesh = o.mesh.rfind("graded:", 0) == 0
+                           ? makeGradedBoxMesh({.cubesPerAxis = static_cast<int>(tools::parseCount(
+                                                    "--mesh", std::string_view(o.mesh).substr(7))),
+                                                .volumeDecades = 4.0})
+                           : readMesh(o.mesh);
   const Scene scene(mesh.view(), o.field);
   TransferFunction tf = TransferFunction::preset(o.tf, o.opacity);
   tf.setRange(scene.scalarMin(), scene.scalarMax());
