@@ -14,6 +14,7 @@ add_executable(pbvr_tests
   test_cpu_simd.cpp
   test_emission.cpp
   test_error_estimate.cpp
+  test_far_offset.cpp
   test_image_metrics.cpp
   test_insitu.cpp
   test_io.cpp

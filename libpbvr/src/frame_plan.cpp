@@ -52,10 +52,21 @@ ProjectionView makeProjection(const Camera& camera, int widthSub, int heightSub)
   return view;
 }
 
-FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+Camera cameraInSceneFrame(const Camera& camera, const Scene& scene) {
+  Camera moved = camera;
+  for (int k = 0; k < 3; ++k) {
+    moved.eye[k] -= scene.origin()[k];
+    moved.target[k] -= scene.origin()[k];
+  }
+  return moved;
+}
+
+FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Camera& worldCamera,
                         const RenderSettings& settings) {
   settings.validate();
-  camera.validate();
+  worldCamera.validate();
+  // The scene's float points are relative to its origin: so is the camera.
+  const Camera camera = cameraInSceneFrame(worldCamera, scene);
   if (scene.scalar().empty())
     throw InvalidArgumentError("the scene has no field to render (a mesh without fields)");
   const float tfMin = tf.rangeMin(), tfMax = tf.rangeMax();
@@ -101,7 +112,7 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   s.depthEnhancement = settings.depthEnhancement ? 1 : 0;
   s.depthStrength = settings.depthStrength;
   const Vec3 forward = normalized(sub(camera.target, camera.eye));
-  const double centerDepth = dot(sub(scene.bounds().center(), camera.eye), forward);
+  const double centerDepth = dot(sub(scene.bounds().center(), worldCamera.eye), forward);
   const double radius = scene.bounds().radius() > 0.0 ? scene.bounds().radius() : 1.0;
   s.depthNear = static_cast<float>(centerDepth - radius);
   s.depthInvRange = static_cast<float>(1.0 / (2.0 * radius));

@@ -14,6 +14,9 @@ ProjectionView makeProjection(const Camera& camera, int widthSub, int heightSub)
 
 /// Validates settings, camera and TF (InvalidArgumentError) and builds the plan.
 /// The plan points to tf's table: tf must outlive it.
+/// `camera` moved by -scene.origin(): in the frame of the scene's float points.
+Camera cameraInSceneFrame(const Camera& camera, const Scene& scene);
+
 FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                         const RenderSettings& settings);
 

@@ -16,6 +16,9 @@ namespace {
 
 std::atomic<std::uint64_t> nextSceneId{1};
 
+// A centre more than this many radii from the origin: stored relative to it.
+constexpr double kFarFromTheOrigin = 16.0;
+
 // Float32, packed and aligned: what the backends read.
 bool readableInPlace(const ArrayView& array) {
   return array.type == ValueType::Float32 &&
@@ -25,16 +28,18 @@ bool readableInPlace(const ArrayView& array) {
 
 // `array` as float: in place (Borrow and readable) or converted into `own`.
 // Returns the bytes written.
-std::int64_t floats(const ArrayView& array, SceneArrays arrays, std::span<const float>& values,
-                    std::vector<float>& own) {
+// `array` - shift as float: in place (Borrow, readable, no shift) or
+// converted into `own`. Returns the bytes written.
+std::int64_t floats(const ArrayView& array, SceneArrays arrays, double shift,
+                    std::span<const float>& values, std::vector<float>& own) {
   const auto count = static_cast<std::size_t>(array.count);
-  if (arrays == SceneArrays::Borrow && readableInPlace(array)) {
+  if (arrays == SceneArrays::Borrow && readableInPlace(array) && shift == 0.0) {
     values = {static_cast<const float*>(array.data), count};
     return 0;
   }
   own.resize(count);
   for (std::size_t i = 0; i < count; ++i)
-    own[i] = static_cast<float>(array.at(static_cast<std::int64_t>(i)));
+    own[i] = static_cast<float>(array.at(static_cast<std::int64_t>(i)) - shift);
   values = own;
   return static_cast<std::int64_t>(count * sizeof(float));
 }
@@ -75,9 +80,6 @@ void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneA
         built->check = detail::analyzeMesh(mesh, fieldName, &built->cellVolume);
         built->pointCount = points;
         built->cellCount = mesh.tets.cellCount;
-        bytesConverted_ += floats(mesh.points.x, arrays, built->px, built->ownX);
-        bytesConverted_ += floats(mesh.points.y, arrays, built->py, built->ownY);
-        bytesConverted_ += floats(mesh.points.z, arrays, built->pz, built->ownZ);
         double lo[3] = {std::numeric_limits<double>::infinity(),
                         std::numeric_limits<double>::infinity(),
                         std::numeric_limits<double>::infinity()};
@@ -90,6 +92,18 @@ void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneA
           }
         }
         built->bounds = {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+        // Far from the origin against its size, a mesh loses its shape in
+        // float (a unit box at 1e7 has 1-unit steps) and the projection
+        // cancels digits: such a mesh is stored relative to its centre, in
+        // double, and the renderers move the camera by the same amount.
+        const Vec3 centre = built->bounds.center();
+        const double far =
+            std::max({std::abs(centre[0]), std::abs(centre[1]), std::abs(centre[2])});
+        if (far > kFarFromTheOrigin * std::max(built->bounds.radius(), 1e-300))
+          built->origin = centre;
+        bytesConverted_ += floats(mesh.points.x, arrays, built->origin[0], built->px, built->ownX);
+        bytesConverted_ += floats(mesh.points.y, arrays, built->origin[1], built->py, built->ownY);
+        bytesConverted_ += floats(mesh.points.z, arrays, built->origin[2], built->pz, built->ownZ);
 
         const std::int64_t cells = mesh.tets.cellCount;
         if (arrays == SceneArrays::Borrow && mesh.tets.type == ValueType::Int32) {
@@ -126,7 +140,7 @@ void Scene::takeField(const FieldView& field, SceneArrays arrays) {
   detail::convertAllocationFailure(
       "the scene's copy of field '" + field.name + "' (" + std::to_string(field.values.count) +
           " values)",
-      [&] { bytesConverted_ += floats(field.values, arrays, built->values, built->own); });
+      [&] { bytesConverted_ += floats(field.values, arrays, 0.0, built->values, built->own); });
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (float v : built->values) {
     lo = std::min(lo, v);

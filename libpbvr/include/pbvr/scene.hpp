@@ -67,7 +67,14 @@ class Scene {
   /// Minimum and maximum of the field over all points.
   float scalarMin() const { return field_->min; }
   float scalarMax() const { return field_->max; }
+  /// In world coordinates, as the view's.
   const Bounds& bounds() const { return mesh_->bounds; }
+  /// What px(), py() and pz() are relative to: (0, 0, 0), or, for a mesh whose
+  /// centre is more than 16 of its radii from the origin, that centre (in
+  /// double), so that a mesh at 1e7 or 1e15 keeps its shape in float; the
+  /// renderers move the camera by the same amount. Such a mesh is always
+  /// converted (bytesConverted counts it).
+  const Vec3& origin() const { return mesh_->origin; }
   /// Sum of |V| over non-degenerate cells (V_grid of the seed's Eq. 1).
   double totalVolume() const { return mesh_->totalVolume; }
   /// A number unique to this Scene object, so backends can cache uploads.
@@ -112,6 +119,7 @@ class Scene {
     double totalVolume = 0.0;
     MeshCheck check;
     Bounds bounds;
+    Vec3 origin{0.0, 0.0, 0.0};
     std::uint64_t id = 0;
   };
 

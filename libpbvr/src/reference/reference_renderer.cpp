@@ -14,6 +14,7 @@
 
 #include "cpu/parallel_for.hpp"
 #include "cpu/system_memory.hpp"
+#include "frame_plan.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/reference.hpp"
 #include "reference/ray_integrator.hpp"
@@ -198,10 +199,12 @@ std::array<double, 2> referenceRayPosition(std::uint64_t seed, int width, int x,
 }
 
 ReferencePixels renderReferencePixels(const Scene& scene, const TransferFunction& tf,
-                                      const Camera& camera, const RenderSettings& settings,
+                                      const Camera& worldCamera, const RenderSettings& settings,
                                       const ReferenceSettings& reference, ReferenceStats* stats) {
   const auto start = std::chrono::steady_clock::now();
-  validate(tf, camera, settings, reference);
+  validate(tf, worldCamera, settings, reference);
+  // The scene's float points are relative to its origin: so are the rays.
+  const Camera camera = cameraInSceneFrame(worldCamera, scene);
   const int threads = resolveThreadCount(reference.threads);
   const ViewRays view(camera, settings.width, settings.height);
   const bool opacityCorrect = settings.density == DensityModel::OpacityCorrect;
