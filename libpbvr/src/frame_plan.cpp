@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
+#include <string>
 
 #include "pbvr/error.hpp"
 #include "vec3.hpp"
@@ -73,6 +75,14 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   if (!(std::isfinite(tfMin) && std::isfinite(tfMax) && tfMin < tfMax))
     throw InvalidArgumentError("transfer function range must be finite with min < max");
   if (tf.table().size() < 2) throw InvalidArgumentError("transfer function needs 2 entries");
+  // The kernels step through the table at (size - 1) / (max - min) entries per
+  // unit, in float: a range so narrow that this overflows is refused (found
+  // by fuzzing the in-situ API with a nearly constant field).
+  const double entriesPerUnit = static_cast<double>(tf.table().size() - 1) /
+                                (static_cast<double>(tfMax) - static_cast<double>(tfMin));
+  if (!(entriesPerUnit <= std::numeric_limits<float>::max()))
+    throw InvalidArgumentError("transfer function range [" + std::to_string(tfMin) + ", " +
+                               std::to_string(tfMax) + "] is too narrow for float arithmetic");
 
   FramePlan plan;
   plan.width = settings.width;

@@ -54,8 +54,11 @@ namespace {
 template <typename T>
 PointsView interleavedPoints(const T* xyz, std::int64_t n) {
   const std::int64_t stride = 3 * sizeof(T);
-  return {ArrayView::of(xyz, n, stride), ArrayView::of(xyz + 1, n, stride),
-          ArrayView::of(xyz + 2, n, stride)};
+  // An empty mesh's storage may be null: no offset from it (undefined
+  // behaviour, found by fuzzing the AVS UCD reader).
+  const T* y = xyz == nullptr ? nullptr : xyz + 1;
+  const T* z = xyz == nullptr ? nullptr : xyz + 2;
+  return {ArrayView::of(xyz, n, stride), ArrayView::of(y, n, stride), ArrayView::of(z, n, stride)};
 }
 }  // namespace
 

@@ -45,7 +45,7 @@ PBVR_HD inline float maxTfOpacity(const TfView& tf, float lo, float hi) {
   best = atHi > best ? atHi : best;
   const float last = static_cast<float>(tf.size - 1);
   float xLo = (lo - tf.rangeMin) * tf.scale, xHi = (hi - tf.rangeMin) * tf.scale;
-  xLo = xLo > 0.0f ? xLo : 0.0f;
+  xLo = xLo > 0.0f ? (xLo < last ? xLo : last) : 0.0f;  // also inf and NaN
   xHi = xHi < last ? xHi : last;
   for (int k = static_cast<int>(xLo) + 1; static_cast<float>(k) < xHi; ++k)
     best = tf.table[k].a > best ? tf.table[k].a : best;

@@ -11,8 +11,14 @@
 #include "cpu/simd_x86.hpp"
 
 #if defined(PBVR_SIMD_X86)
+// The ISA for this file's functions only (the dispatch calls them on CPUs
+// that have it): GCC's pragma, or clang's equivalent.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 namespace pbvr::detail::avx2 {
 namespace lane_math = ::pbvr::detail::avx2;
 
@@ -141,7 +147,11 @@ void sampleWithModes(const CellSlots& cells, const CandidateLanes& lanes,
 }
 
 }  // namespace pbvr::detail::avx2
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 #endif
 
 namespace pbvr::detail {

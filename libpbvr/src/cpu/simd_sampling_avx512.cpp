@@ -9,8 +9,14 @@
 #include "cpu/simd_x86.hpp"
 
 #if defined(PBVR_SIMD_X86)
+// The ISA for this file's functions only (the dispatch calls them on CPUs
+// that have it): GCC's pragma, or clang's equivalent.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx512f")
+#endif
 namespace pbvr::detail::avx512 {
 namespace lane_math = ::pbvr::detail::avx512;
 
@@ -92,7 +98,11 @@ void sampleWithModes(const CellSlots& cells, const CandidateLanes& lanes,
 }
 
 }  // namespace pbvr::detail::avx512
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 #endif
 
 namespace pbvr::detail {

@@ -186,8 +186,11 @@ void InSituContext::renderAsync(void* waitEvent) {
   if (!scene_) throw InvalidArgumentError("no field was shared");
   TransferFunction tf = tf_;
   if (tfRange_ == TfRange::Field) {
+    // A constant (or nearly constant) field: a range of at least 1e-6 of its
+    // magnitude (and 1e-30), so that the table's float step stays finite.
     const float lo = scene_->scalarMin();
-    const float hi = scene_->scalarMax() > lo ? scene_->scalarMax() : lo + 1.0f;
+    const float narrowest = std::max(1e-30f, 1e-6f * std::abs(lo));
+    const float hi = scene_->scalarMax() - lo >= narrowest ? scene_->scalarMax() : lo + narrowest;
     tf.setRange(lo, hi);
   }
   const Camera camera = camera_.value_or(

@@ -57,6 +57,17 @@ Image readPfm(const std::string& path) {
   if (!(scale < 0.0))
     throw FileError(path + ": big-endian PFM files (positive scale) are not supported");
   file.get();  // the single whitespace character after the scale
+  // The pixels must be there before their memory is taken: a header alone
+  // must not allocate gigabytes (found by fuzzing).
+  const std::streampos pixelsStart = file.tellg();
+  file.seekg(0, std::ios::end);
+  const long long available = static_cast<long long>(file.tellg() - pixelsStart);
+  file.seekg(pixelsStart);
+  const long long needed = width * height * 3 * static_cast<long long>(sizeof(float));
+  if (!file || available < needed)
+    throw FileError(path + ": truncated: the " + std::to_string(width) + "x" +
+                    std::to_string(height) + " image needs " + std::to_string(needed) +
+                    " bytes of pixels, the file has " + std::to_string(available));
   Image image = detail::convertAllocationFailure(
       "the " + std::to_string(width) + "x" + std::to_string(height) + " image of " + path,
       [&] { return Image(static_cast<int>(width), static_cast<int>(height)); });
