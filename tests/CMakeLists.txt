@@ -60,6 +60,7 @@ gtest_discover_tests(pbvr_tool_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
 add_subdirectory(insitu)
+add_subdirectory(fuzz)
 if(PBVR_WITH_VTK)
   add_subdirectory(vtk)
 endif()

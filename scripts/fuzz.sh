@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz) with clang, AddressSanitizer and
+# UndefinedBehaviorSanitizer in build-fuzz/, and runs each for SECONDS on a
+# corpus seeded from tests/fuzz/corpus and ../shared/data. Exits non-zero when
+# a target crashes (its input is left in build-fuzz/crashes/TARGET/: add it to
+# tests/fuzz/corpus/TARGET once fixed, so fuzz.replay.TARGET keeps it).
+# Usage: scripts/fuzz.sh SECONDS   (needs clang and libclang-rt-14-dev)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:?usage: scripts/fuzz.sh SECONDS}"
+data="${PBVR_DATA_DIR:-../shared/data}"
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1"
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBVR_WITH_CUDA=OFF -DPBVR_WITH_VTK=OFF \
+  -DPBVR_BUILD_TESTS=OFF -DPBVR_BUILD_BENCHMARKS=OFF -DPBVR_BUILD_FUZZERS=ON \
+  "-DCMAKE_CXX_FLAGS=$flags -fsanitize=fuzzer-no-link" "-DCMAKE_C_FLAGS=$flags" >/dev/null
+targets=(avs_ucd pbvm transfer_function pfm insitu_c_api)
+cmake --build build-fuzz -j2 --target "${targets[@]/#/fuzz_}" >/dev/null
+failed=()
+for target in "${targets[@]}"; do
+  corpus="build-fuzz/corpus/$target"
+  crashes="build-fuzz/crashes/$target"
+  mkdir -p "$corpus" "$crashes"
+  cp tests/fuzz/corpus/"$target"/* "$corpus"/
+  case "$target" in
+    avs_ucd) cp "$data"/*.inp "$corpus"/ 2>/dev/null || true ;;
+  esac
+  echo "fuzz.sh: $target for $seconds s"
+  if ! build-fuzz/bin/fuzz_"$target" "$corpus" -max_total_time="$seconds" -max_len=65536 \
+      -rss_limit_mb=2048 -artifact_prefix="$crashes/" -print_final_stats=1 \
+      >"build-fuzz/$target.log" 2>&1; then
+    failed+=("$target")
+    tail -n 30 "build-fuzz/$target.log" >&2
+  fi
+  grep -E "stat::number_of_executed_units|stat::new_units_added" "build-fuzz/$target.log" |
+    tr '\n' ' '
+  echo
+done
+if ((${#failed[@]} > 0)); then
+  echo "fuzz.sh: crashes in: ${failed[*]} (inputs in build-fuzz/crashes/)" >&2
+  exit 1
+fi
+echo "fuzz.sh: no crash in ${#targets[@]} targets, $seconds s each"
