@@ -20,6 +20,7 @@ add_executable(pbvr_tests
   test_io.cpp
   test_mesh_generators.cpp
   test_mesh_validation.cpp
+  test_numerical_extremes.cpp
   test_opacity_mode.cpp
   test_out_of_memory.cpp
   test_png.cpp

@@ -2,6 +2,7 @@
 // InSituContext, on every backend. (The C and Fortran shells: tests/insitu/.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -321,11 +322,17 @@ TEST_P(InSitu, ATimeBudgetLowersTheParticleBudgetToMeetIt) {
   }
   const double target = unlimited / 3.0;
   context.setTimeBudget({.msPerFrame = target});
-  for (int frame = 0; frame < 12; ++frame) context.render();
+  std::vector<double> settled;
+  for (int frame = 0; frame < 16; ++frame) {
+    context.render();
+    if (frame >= 10) settled.push_back(context.report().renderMs);
+  }
   EXPECT_LT(context.report().particleBudget, 8'000'000u / 2);
   EXPECT_EQ(context.report().targetMs, target);
-  // Loose: a shared machine's frame times are noisy.
-  EXPECT_NEAR(context.report().renderMs, target, 0.35 * target);
+  // The median of the last 6 frames, loosely: a shared 2-core machine's
+  // single frame times jitter by a third.
+  std::nth_element(settled.begin(), settled.begin() + 3, settled.end());
+  EXPECT_NEAR(settled[3], target, 0.4 * target);
 
   // A share of the wall time: the target follows the solver's time.
   context.setTimeBudget({.share = 0.25});
