@@ -39,6 +39,13 @@ constexpr std::uint64_t kDefaultOpacityCap = 1'000'000'000;
 constexpr double kDefaultTargetError = 0.01;
 constexpr double kDefaultTimeBudgetMs = 500.0;
 
+/// A finite number > 0 (--target-error, --time-budget).
+double parsePositive(std::string_view option, std::string_view value) {
+  const double number = parseDouble(option, value, "a number > 0");
+  if (!(number > 0.0) || !std::isfinite(number)) throwBadValue(option, value, "a number > 0");
+  return number;
+}
+
 Vec3 parseVec3(std::string_view option, std::string_view text) {
   const std::vector<double> v = parseNumberList(option, text, 3, "X,Y,Z");
   return {v[0], v[1], v[2]};
@@ -289,9 +296,7 @@ const std::vector<OptionSpec>& optionTable() {
          "say what stopped the loop (default: 0.01 when none of --frames, --target-error and "
          "--time-budget is given)",
          [](Options& o, std::string_view option, std::string_view value) {
-           o.targetError = parseDouble(option, value, "a number > 0");
-           if (!(o.targetError > 0.0) || !std::isfinite(o.targetError))
-             throwBadValue(option, value, "a number > 0");
+           o.targetError = parsePositive(option, value);
          }},
         {accuracy, "--time-budget", "", "MS",
          "average frames while the next one, at the mean frame time, would end within MS > 0 "
@@ -299,9 +304,7 @@ const std::vector<OptionSpec>& optionTable() {
          "--target-error, whichever comes first (default: 500 when none of --frames, "
          "--target-error and --time-budget is given)",
          [](Options& o, std::string_view option, std::string_view value) {
-           o.timeBudgetMs = parseDouble(option, value, "a number > 0");
-           if (!(o.timeBudgetMs > 0.0) || !std::isfinite(o.timeBudgetMs))
-             throwBadValue(option, value, "a number > 0");
+           o.timeBudgetMs = parsePositive(option, value);
          }},
         {accuracy, "--reference", "", "",
          "write the exact expected image (emission-absorption integral of the chosen density "
