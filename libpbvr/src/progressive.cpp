@@ -133,9 +133,11 @@ const Image& ProgressiveRenderer::renderUntil(const Scene& scene, const Transfer
   const int minFrames = std::clamp(rule.minFrames, 2, rule.maxFrames < 2 ? 2 : rule.maxFrames);
   const auto start = std::chrono::steady_clock::now();
   StopReason stopped = StopReason::Frames;
-  for (int rendered = 1;; ++rendered) {
+  int rendered = 0;
+  for (;;) {
     renderNext(scene, tf, camera, settings);
-    if (frames_ >= rule.maxFrames) break;
+    ++rendered;
+    if (rendered >= rule.maxFrames) break;
     if (rule.targetRmse > 0.0 && frames_ >= minFrames && estimatedRmse() < rule.targetRmse) {
       stopped = StopReason::TargetError;
       break;
@@ -150,7 +152,7 @@ const Image& ProgressiveRenderer::renderUntil(const Scene& scene, const Transfer
       break;
     }
   }
-  if (frames_ >= rule.maxFrames && rule.targetRmse > 0.0 && estimatedRmse() < rule.targetRmse)
+  if (rendered >= rule.maxFrames && rule.targetRmse > 0.0 && estimatedRmse() < rule.targetRmse)
     stopped = StopReason::TargetError;
   if (reason != nullptr) *reason = stopped;
   return average_;

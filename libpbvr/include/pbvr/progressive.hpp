@@ -30,7 +30,8 @@ struct StopRule {
   /// the call's start, at the mean frame time so far (0: no such rule); at
   /// least 2 frames, so that there is an estimate.
   double timeBudgetMs = 0.0;
-  /// At most this many frames in the run (>= 1).
+  /// At most this many frames in this call (>= 1): a run that continues
+  /// (nothing changed) adds them to its frames, a restarted one starts anew.
   int maxFrames = 1;
   int minFrames = 4;
 };

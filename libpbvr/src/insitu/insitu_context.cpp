@@ -207,9 +207,7 @@ void InSituContext::renderAsync(void* waitEvent) {
     StopReason reason = StopReason::Frames;
     if (stopRule_) {
       // The frames continue the run while nothing changed: a later call refines it.
-      StopRule rule = *stopRule_;
-      rule.maxFrames = progressive_->frameCount() + stopRule_->maxFrames;
-      progressive_->renderUntil(*scene_, tf, camera, settings, rule, &reason);
+      progressive_->renderUntil(*scene_, tf, camera, settings, *stopRule_, &reason);
       stoppedBy_ = stopReasonName(reason);
     } else {
       progressive_->renderNext(*scene_, tf, camera, settings);
