@@ -8,5 +8,5 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   cmake ninja-build g++ make libgtest-dev libbenchmark-dev librandom123-dev zlib1g-dev libvtk9-dev \
-  libcli11-dev nlohmann-json3-dev gfortran \
+  libcli11-dev nlohmann-json3-dev gfortran libeigen3-dev libgmsh-dev \
   clang-format >/dev/null

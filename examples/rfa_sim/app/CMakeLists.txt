@@ -1,0 +1,1 @@
+# pbvr-rfa: filled in by the main-job work (app/).

@@ -1,0 +1,1 @@
+# rfa_sim: filled in by the finite-element work (sim/).
