@@ -7,6 +7,9 @@ namespace {
 float *gX, *gY, *gZ, *gT, *gDt;
 int* gTets;
 int gPoints, gCells;
+// The solver's own stream, non-blocking: it does not wait for pbvr's work on
+// other streams (nor for the legacy default stream), as a solver's would not.
+cudaStream_t gStream;
 
 // Each tet's six edges exchange heat: the CPU loop's step, one thread a tet.
 __global__ void exchange(const int* tets, int cells, const float* t, float* dt) {
@@ -48,17 +51,21 @@ extern "C" int solver_gpu_init(const float* x, const float* y, const float* z, c
                                const int* tets, int points, int cells) {
   gPoints = points;
   gCells = cells;
-  return upload(&gX, x, points) && upload(&gY, y, points) && upload(&gZ, z, points) &&
+  return cudaStreamCreateWithFlags(&gStream, cudaStreamNonBlocking) == cudaSuccess &&
+         upload(&gX, x, points) && upload(&gY, y, points) && upload(&gZ, z, points) &&
          upload(&gT, t, points) && cudaMalloc(&gDt, sizeof(float) * points) == cudaSuccess &&
          cudaMemset(gDt, 0, sizeof(float) * points) == cudaSuccess &&
          cudaMalloc(&gTets, sizeof(int) * 4 * cells) == cudaSuccess &&
          cudaMemcpy(gTets, tets, sizeof(int) * 4 * cells, cudaMemcpyHostToDevice) == cudaSuccess;
 }
 
-extern "C" void solver_gpu_step(void) {
-  exchange<<<(gCells + 255) / 256, 256>>>(gTets, gCells, gT, gDt);
-  apply<<<(gPoints + 255) / 256, 256>>>(gPoints, gT, gDt);
-  cudaDeviceSynchronize();  // the step is done: pbvr may read the field
+extern "C" void solver_gpu_exchange(void) {
+  exchange<<<(gCells + 255) / 256, 256, 0, gStream>>>(gTets, gCells, gT, gDt);
+}
+
+extern "C" void solver_gpu_apply(void) {
+  apply<<<(gPoints + 255) / 256, 256, 0, gStream>>>(gPoints, gT, gDt);
+  cudaStreamSynchronize(gStream);  // the step is done: pbvr may read the field
 }
 
 extern "C" const float* solver_gpu_x(void) {
@@ -84,4 +91,5 @@ extern "C" void solver_gpu_free(void) {
   cudaFree(gT);
   cudaFree(gDt);
   cudaFree(gTets);
+  cudaStreamDestroy(gStream);
 }

@@ -13,8 +13,11 @@ int solver_gpu_available(void);
 /* Copies the mesh and the field to the GPU: 1 on success. */
 int solver_gpu_init(const float* x, const float* y, const float* z, const float* t, const int* tets,
                     int points, int cells);
-/* One explicit diffusion step, finished when it returns. */
-void solver_gpu_step(void);
+/* One explicit diffusion step in two halves, on the solver's own stream:
+ * the exchange reads the field (and may run beside a frame that reads it
+ * too), the apply writes it and returns when the step is done. */
+void solver_gpu_exchange(void);
+void solver_gpu_apply(void);
 /* The arrays in GPU memory (valid until solver_gpu_free). */
 const float* solver_gpu_x(void);
 const float* solver_gpu_y(void);

@@ -11,7 +11,8 @@ int solver_gpu_init(const float* x, const float* y, const float* z, const float*
   (void)x, (void)y, (void)z, (void)t, (void)tets, (void)points, (void)cells;
   return 0;
 }
-void solver_gpu_step(void) {}
+void solver_gpu_exchange(void) {}
+void solver_gpu_apply(void) {}
 const float* solver_gpu_x(void) {
   return NULL;
 }
