@@ -73,6 +73,13 @@ class Backend {
   }
   virtual bool ready() { return true; }
   virtual void complete(Frame& /*frame*/) {}
+  /// Throws OutOfMemoryError when the frame's largest arrays cannot fit. The
+  /// renderer calls it before it allocates the host image of
+  /// `hostImageBytes` (0 when the image stays on the device), so that a frame
+  /// far beyond memory is refused before anything of it is allocated
+  /// (docs/architecture.md, decision 11). By default it checks the image
+  /// against the host's memory (renderer.cpp).
+  virtual void checkFrameMemory(const FramePlan& plan, std::uint64_t hostImageBytes) const;
 };
 
 /// `passCandidates`: candidates the CPU backend bins per pass, 0 for its own

@@ -6,6 +6,7 @@
 
 #include "allocation_failure.hpp"
 #include "backend.hpp"
+#include "cpu/system_memory.hpp"
 #include "frame_plan.hpp"
 #include "huge_pages.hpp"
 #include "pbvr/config.hpp"
@@ -31,6 +32,16 @@ std::string_view backendName(BackendKind kind) {
       return "cuda";
   }
   return "unknown";
+}
+
+void detail::Backend::checkFrameMemory(const detail::FramePlan& plan,
+                                       std::uint64_t hostImageBytes) const {
+  const std::uint64_t physical = detail::physicalMemoryBytes();
+  if (physical > 0 && hostImageBytes > physical)
+    throw OutOfMemoryError("the " + std::to_string(plan.width) + "x" + std::to_string(plan.height) +
+                           " image (" + std::to_string(hostImageBytes >> 20) +
+                           " MiB) needs more than the machine's " + std::to_string(physical >> 20) +
+                           " MiB of host memory; lower the image size");
 }
 
 bool cudaCompiledIn() {
@@ -106,9 +117,11 @@ void Renderer::renderAsync(const Scene& scene, const TransferFunction& tf, const
   frame.image.height = settings.height;
   frame.devicePixels = nullptr;
   if (!plan.imageOnHost) {
+    backend_->checkFrameMemory(plan, 0);
     frame.image.pixels.clear();
   } else {
     const std::size_t pixels = static_cast<std::size_t>(settings.width) * settings.height;
+    backend_->checkFrameMemory(plan, pixels * sizeof(Rgba));
     const auto image = [&] {
       return "the " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
              " image (" + std::to_string((pixels * sizeof(Rgba)) >> 20) + " MiB)";

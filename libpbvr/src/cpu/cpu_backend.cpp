@@ -45,6 +45,18 @@ std::uint64_t defaultPassCandidates() {
                     : std::clamp(share, kMinPassCandidates, kMaxPassCandidates);
 }
 
+/// The check of decision 11 (docs/architecture.md): with overcommit, an
+/// allocation far beyond physical memory can succeed and the process be
+/// killed while it is first written.
+void requireHostMemory(std::uint64_t keyBytes, std::uint64_t binBytes, std::uint64_t imageBytes) {
+  const std::uint64_t physical = physicalMemoryBytes();
+  if (physical > 0 && keyBytes + binBytes + imageBytes > physical)
+    throw OutOfMemoryError("the subpixel buffer (" + std::to_string(keyBytes >> 20) +
+                           " MiB) and its tile bins (" + std::to_string(binBytes >> 20) +
+                           " MiB) need more than the machine's " + std::to_string(physical >> 20) +
+                           " MiB of host memory; lower the image size or the subpixel level");
+}
+
 class StageTimer {
  public:
   /// `enabled` false (RenderSettings::stageTimes): laps record nothing.
@@ -82,6 +94,12 @@ class CpuBackend final : public Backend {
   }
 
   BackendKind kind() const override { return BackendKind::Cpu; }
+
+  /// The full-frame subpixel buffer and the image, before either is
+  /// allocated; reserveBuffers adds the tile bins once the budget is known.
+  void checkFrameMemory(const FramePlan& plan, std::uint64_t hostImageBytes) const override {
+    requireHostMemory(plan.subpixelCount() * sizeof(std::uint64_t), 0, hostImageBytes);
+  }
 
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
     const int threads = resolveThreadCount(plan.threads);
@@ -314,14 +332,7 @@ class CpuBackend final : public Backend {
     // pass split to be accepted.
     const std::uint64_t keyBytes = layout.subpixels * sizeof(std::uint64_t);
     const std::uint64_t binBytes = TileBins::bytesFor(layout, writers, perPass);
-    const std::uint64_t imageBytes = image.pixels.size() * sizeof(Rgba);
-    const std::uint64_t physical = physicalMemoryBytes();
-    if (physical > 0 && keyBytes + binBytes + imageBytes > physical)
-      throw OutOfMemoryError("the subpixel buffer (" + std::to_string(keyBytes >> 20) +
-                             " MiB) and its tile bins (" + std::to_string(binBytes >> 20) +
-                             " MiB) need more than the machine's " +
-                             std::to_string(physical >> 20) +
-                             " MiB of host memory; lower the image size or the subpixel level");
+    requireHostMemory(keyBytes, binBytes, image.pixels.size() * sizeof(Rgba));
     if (passes > 1)
       keys_.reserve(layout.subpixels, "the subpixel buffer");
     else

@@ -70,6 +70,14 @@ class CudaBackend final : public Backend {
 
   BackendKind kind() const override { return BackendKind::Cuda; }
 
+  /// The host image, then the subpixel keys (the frame's largest GPU
+  /// array), before the renderer allocates the image; reserveAll checks the
+  /// rest of the frame's growth.
+  void checkFrameMemory(const FramePlan& plan, std::uint64_t hostImageBytes) const override {
+    Backend::checkFrameMemory(plan, hostImageBytes);
+    requireFreeMemory(keys_.growthBytes(plan.subpixelCount()), plan);
+  }
+
   /// The frame's stages in the stream, in order; the host waits for the GPU
   /// once, after the download.
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
