@@ -38,9 +38,12 @@ add_executable(pbvr_tests
   test_transfer_function.cpp
   test_work_skipping.cpp
   stress/test_stress_bad_values.cpp
+  stress/test_stress_budget.cpp
   stress/test_stress_camera.cpp
   stress/test_stress_degenerate.cpp
   stress/test_stress_fields_and_tfs.cpp
+  stress/test_stress_image_size.cpp
+  stress/test_stress_large_counts.cpp
   stress/test_stress_scale.cpp
   support/allocation_limit.cpp
   support/test_data.cpp

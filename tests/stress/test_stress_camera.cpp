@@ -48,6 +48,38 @@ TEST_P(StressCamera, AnEyeInsideTheVolumeSeesVolumeEverywhere) {
   EXPECT_GT(frame.stats.particlesProjected, 0u);
 }
 
+// The same eye in opacity-correct mode. A cell's density bound is taken at
+// its nearest depth, the near plane for the cells around the eye, where the
+// density grows as 1 / z^2: with near = 1.8e-4 they ask for 5e10 candidates
+// (1e8 times what they keep), the budget scales every cell's mean by 2e-5
+// and the image is starved. What is asserted is what the frame says: the
+// budget bound (densityScale < 1e-3) and no bad pixel. A near plane 1/10 of
+// the distance to the box's walls brings the request under the budget and
+// the image is covered, as in paper mode.
+TEST_P(StressCamera, AnEyeInsideTheVolumeInOpacityModeSaysTheBudgetBinds) {
+  const TetMesh mesh = test::xRampBox(4);
+  const Scene scene(mesh.view(), "x");
+  Camera camera;
+  camera.eye = {0.1, 0.05, 0.02};
+  camera.target = {0.1, 0.05, -1.0};
+  camera.fitDepthRange(scene.bounds());
+  RenderSettings settings;
+  settings.width = settings.height = 16;
+  settings.subpixelLevel = 1;
+  settings.particleBudget = 1'000'000;
+  settings.density = DensityModel::OpacityCorrect;
+  settings.unitDistance = 0.5;
+  Renderer renderer(GetParam());
+  const Frame starved = renderer.render(scene, redToBlue(), camera, settings);
+  EXPECT_EQ(test::firstBadPixel(starved.image), -1);
+  EXPECT_TRUE(starved.stats.budgetCapped());
+  EXPECT_LT(starved.stats.densityScale, 1e-3);
+  camera.nearPlane = 0.1;
+  const Frame covered = renderer.render(scene, redToBlue(), camera, settings);
+  EXPECT_FALSE(covered.stats.budgetCapped());
+  EXPECT_EQ(test::coverage(covered.image), 1.0);
+}
+
 // Two tets on the z axis seen from z = 5: the front one (scalar 1, blue) at
 // depths [3, 4], the back one (scalar 0, red) at [6, 7]. A near plane at 4
 // drops the front one, except particles exactly on the plane (of probability
