@@ -37,6 +37,9 @@ add_executable(pbvr_tests
   test_thread_pool.cpp
   test_transfer_function.cpp
   test_work_skipping.cpp
+  stress/test_numerics_depth_keys.cpp
+  stress/test_numerics_progressive.cpp
+  stress/test_numerics_random_streams.cpp
   stress/test_stress_bad_values.cpp
   stress/test_stress_budget.cpp
   stress/test_stress_camera.cpp
