@@ -41,6 +41,11 @@ if(PBVR_BUILD_TESTS)
   target_include_directories(rfa_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_link_libraries(rfa_tests PRIVATE rfa_sim GTest::gtest GTest::gtest_main)
   if(PBVR_WITH_GMSH)
+    target_sources(rfa_tests PRIVATE
+      tests/test_convergence.cpp
+      tests/test_liver.cpp
+      tests/test_spherical_electrode.cpp
+    )
     target_link_libraries(rfa_tests PRIVATE rfa_mesher)
   endif()
   gtest_discover_tests(rfa_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -9,7 +9,19 @@ namespace rfa {
 
 /// The liver block minus the needle and the vessel, refined around the tip
 /// and the vessel wall; tags kElectrode, kShaft, kVessel, kOuter.
-/// Throws std::runtime_error when gmsh fails.
+/// The block is centred on the origin; the needle's axis is the z axis, from
+/// the top face (z = blockSize/2) down to a hemispherical end whose apex is
+/// tipDepth below it; kElectrode is the needle surface within tipLength of
+/// the apex, kShaft the rest. The vessel runs along x through the whole
+/// block, its axis at y = vesselOffset and at the height of the exposed
+/// tip's middle. The vessel has no opening surfaces: the block faces have
+/// holes there, and the points on the holes' rims are kVessel | kOuter (both
+/// at T_b; 0 V). Sizes: a far size s, s/10 within tipLength/10 of the tip,
+/// s/5 at the shaft, s/4 at the vessel wall, at least 10 elements around the
+/// needle; s is fitted until the count is within 10 % of targetTets (at most
+/// four meshes; 55k tets take about 1.5 s, 1M about 10 s).
+/// Throws std::invalid_argument for an impossible geometry and
+/// std::runtime_error when gmsh fails.
 Mesh meshLiverBlock(const Geometry& geometry);
 
 /// An unstructured mesh of the box [0,lx]x[0,ly]x[0,lz] with element size h;

@@ -33,8 +33,15 @@ struct Geometry {
   int targetTets = 55000;      // the mesher aims at about this many tets
 };
 
+/// The default voltage is chosen for a realistic lesion from this model:
+/// with the default geometry, 6 minutes at 18 V (about 5 W) give a maximum
+/// of about 89 C at the tip and a lesion (Omega >= 1) of about 4 cm^3, some
+/// 2 cm across (tests/test_liver.cpp); a single 2 cm tip makes lesions of
+/// 1 to 3 cm in the literature. Charring and the impedance roll-off above
+/// 100 C, and sigma's rise with temperature, are not modelled, so voltages
+/// that heat the tip past 100 C give no valid answer (20 V: 101 C).
 struct Treatment {
-  double voltage = 20.0;    // V on the tip, ground on the outer boundary
+  double voltage = 18.0;    // V on the tip, ground on the outer boundary
   double duration = 360.0;  // s
   double timeStep = 1.0;    // s (implicit Euler)
 };
