@@ -237,9 +237,9 @@ TEST_P(Render, BadInputThrowsAndTheRendererStaysUsable) {
   EXPECT_GT(frame.stats.particlesEmitted, 0u);
 }
 
+// Refused before anything is allocated, the 16 GiB host image of the CPU
+// backend included.
 TEST_P(Render, ASubpixelBufferBeyondMemoryIsAClearErrorAndTheRendererStaysUsable) {
-  if (GetParam() == BackendKind::Cpu)
-    GTEST_SKIP() << "the CPU's estimate is tested by CpuBinningMemory (without a 16 GiB image)";
   SpxFrame f;
   Renderer renderer(GetParam());
   RenderSettings huge = f.settings;
