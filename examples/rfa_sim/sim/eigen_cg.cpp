@@ -79,10 +79,6 @@ SolveReport EigenCg::solve(const CsrMatrix& a, const std::vector<double>& b, std
   }
   const Eigen::Map<const Eigen::VectorXd> rhs(b.data(), a.rows);
   Eigen::Map<Eigen::VectorXd> solution(x.data(), a.rows);
-  const double bNorm = rhs.norm();
-  // Eigen counts the iteration that converges only when it was not the
-  // first, and none when x already solves: tell the two apart here.
-  const bool solvedAlready = (rhs - state_->matrix * solution).norm() <= relativeTolerance * bNorm;
   const auto run = [&](auto& cg) {
     cg.setTolerance(relativeTolerance);
     cg.setMaxIterations(maxIterations);
@@ -92,8 +88,19 @@ SolveReport EigenCg::solve(const CsrMatrix& a, const std::vector<double>& b, std
   };
   const auto [result, iterations, converged] =
       state_->diagonal ? run(*state_->diagonal) : run(*state_->incomplete);
+  const double bNorm = rhs.norm();
   SolveReport report;
-  report.iterations = solvedAlready ? 0 : std::min(iterations + 1, maxIterations);
+  // Eigen leaves out the iteration that converges, and counts none both for
+  // one iteration and for a guess that already solves: tell those apart.
+  if (!converged) {
+    report.iterations = iterations;
+  } else if (iterations > 0) {
+    report.iterations = iterations + 1;
+  } else {
+    const bool solvedAlready =
+        (rhs - state_->matrix * solution).norm() <= relativeTolerance * bNorm;
+    report.iterations = solvedAlready ? 0 : 1;
+  }
   const double rNorm = (rhs - state_->matrix * result).norm();
   report.relativeResidual = bNorm > 0.0 ? rNorm / bNorm : rNorm;
   // Eigen judges convergence by its recursively updated residual; the

@@ -8,6 +8,12 @@
 
 namespace rfa {
 
+/// Diagonal (Jacobi) preconditioning is the default: on the default 55k-tet
+/// liver mesh a heat step takes 10.6 iterations and 1.7 ms with it, 3.3
+/// iterations but 1.8 to 2.3 ms with Eigen's incomplete Cholesky, whose
+/// triangular solves cost more than the iterations they save (the heat
+/// system is mass-dominated, so well conditioned). The potential, a pure
+/// Laplacian solved once, takes 90 iterations (10 ms) against 30 (27 ms).
 class EigenCg : public LinearSolver {
  public:
   enum class Preconditioner { Diagonal, IncompleteCholesky };

@@ -104,7 +104,9 @@ TEST_F(Liver, DefaultTreatmentMakesARealisticLesion) {
   EXPECT_LT(1e6 * lesion, 15.0);
   // The vessel wall and the outer boundary stay at body temperature.
   for (std::int32_t i = 0; i < mesh_.pointCount(); ++i) {
-    if (mesh_.pointTags[i] & (kVessel | kOuter)) EXPECT_EQ(t[i], tissue.bodyTemperature);
+    if (mesh_.pointTags[i] & (kVessel | kOuter)) {
+      EXPECT_EQ(t[i], tissue.bodyTemperature);
+    }
   }
   // The vessel, 7 mm from the needle's surface in +y, is a heat sink: the
   // lesion reaches less far towards it than away from it.
