@@ -25,18 +25,20 @@ pbvr::TransferFunction deathTransferFunction() {
                                                    0.0f, 1.0f);
 }
 
-// Temperature, 37 to 100 C: clear at body temperature, blue to red above.
+// Temperature, 37 to 100 C: clear below 45 C (the tissue around is at body
+// temperature and would veil the hot core), then blue to red.
 pbvr::TransferFunction temperatureTransferFunction() {
   return pbvr::TransferFunction::fromControlPoints({{0.0f, {0.2f, 0.3f, 1.0f, 0.0f}},
-                                                    {0.08f, {0.2f, 0.5f, 1.0f, 0.02f}},
-                                                    {0.35f, {0.1f, 0.9f, 0.4f, 0.15f}},
-                                                    {0.65f, {1.0f, 0.9f, 0.1f, 0.4f}},
-                                                    {1.0f, {1.0f, 0.1f, 0.05f, 0.8f}}},
+                                                    {0.13f, {0.2f, 0.4f, 1.0f, 0.0f}},
+                                                    {0.3f, {0.1f, 0.8f, 0.9f, 0.05f}},
+                                                    {0.55f, {0.6f, 0.9f, 0.2f, 0.2f}},
+                                                    {0.8f, {1.0f, 0.6f, 0.1f, 0.5f}},
+                                                    {1.0f, {0.9f, 0.1f, 0.05f, 0.8f}}},
                                                    37.0f, 100.0f);
 }
 
 // Looks at the electrode's tip from the side and a little above, the needle
-// upright (+z up), the view 6 cm across: the lesion's scale.
+// upright (+z up), the view 4.4 cm across: the lesion's scale.
 pbvr::Camera tipCamera(const Mesh& mesh, int width, int height) {
   pbvr::Vec3 low{1e300, 1e300, 1e300}, high{-1e300, -1e300, -1e300};
   pbvr::Bounds all{low, high};
@@ -53,7 +55,7 @@ pbvr::Camera tipCamera(const Mesh& mesh, int width, int height) {
   pbvr::Camera camera;
   camera.target = {0.5 * (low[0] + high[0]), 0.5 * (low[1] + high[1]), 0.5 * (low[2] + high[2])};
   const double pi = std::acos(-1.0);
-  const double halfHeight = 0.03 * std::max(1.0, static_cast<double>(height) / width);
+  const double halfHeight = 0.022 * std::max(1.0, static_cast<double>(height) / width);
   const double distance = halfHeight / std::tan(0.5 * camera.fovYDegrees * pi / 180.0);
   const double azimuth = 35.0 * pi / 180.0, elevation = 20.0 * pi / 180.0;
   camera.eye = {camera.target[0] + distance * std::cos(elevation) * std::sin(azimuth),
