@@ -3,9 +3,7 @@
 #include <gmsh.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <string>
