@@ -18,7 +18,7 @@ class CpuRun : public TreatmentRun {
         simulation_(mesh, tissue, treatment, solver_),
         temperatureC_(mesh.points.size() / 3),
         death_(mesh.points.size() / 3) {
-    (void)settings;  // rfa::Simulation keeps its own tolerance (sim/simulation.cpp)
+    (void)settings;  // rfa::Simulation solves to kHeatTolerance, the settings' default
   }
 
   SolveReport step() override {

@@ -47,10 +47,11 @@ class TreatmentRun {
   virtual std::string solverName() const = 0;
 };
 
-/// CG's stopping rule for every solve of the run.
+/// CG's stopping rule for the GPU path's heat solves: the CPU path's
+/// (rfa::Simulation's kHeatTolerance and kHeatMaxIterations).
 struct SolverSettings {
-  double tolerance = 1e-8;  // relative residual
-  int maxIterations = 5000;
+  double tolerance = kHeatTolerance;  // relative residual
+  int maxIterations = kHeatMaxIterations;
 };
 
 /// The potential is solved at construction (on the path's own solver).

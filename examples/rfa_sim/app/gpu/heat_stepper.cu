@@ -21,7 +21,7 @@ __global__ void addKernel(const double* load, double* rhs, int n) {
 }
 
 // Omega += trapezoid of the Arrhenius rate over the step (the CPU model's
-// rule); the first/second results: max T and the count of non-physical values.
+// rule); `bad` counts the points outside 0..150 C (NaN too), `maxima` gets max T.
 __global__ void damageKernel(const double* previous, const double* current, double* damage, int n,
                              double dt, double frequencyFactor, double activationEnergy,
                              unsigned long long* bad, double* maxima) {
