@@ -16,6 +16,19 @@ file(WRITE ${_cli_dir}/constant_field.pbvm
 file(WRITE ${_cli_dir}/unknown_suffix.xyz "0 0 0\n")
 file(WRITE ${_cli_dir}/ramp.tf "range 0.2 1.0\n0 0 0 1 0\n0.5 0 1 0 0.2\n1 1 0 0 0.8\n")
 file(WRITE ${_cli_dir}/malformed.tf "0.5 1 1\n")
+# A pbvr-view settings file (tools/common/view_settings.hpp) and broken ones.
+file(WRITE ${_cli_dir}/view.json
+     "{\"format\": \"pbvr-view-settings\", \"version\": 1, \"field\": \"\", \"range\": null,\n"
+     " \"width\": 24, \"height\": 16, \"subpixel_level\": 2, \"particle_budget\": 1000000,\n"
+     " \"density\": \"opacity\", \"unit_distance\": \"mesh\", \"seed\": 1,\n"
+     " \"classification\": \"post\", \"background\": [0, 0, 0], \"depth_enhancement\": false,\n"
+     " \"depth_strength\": 0.5, \"gaussian\": false, \"progressive\": {\"enabled\": true, \"frames\": 3},\n"
+     " \"time_budget\": {\"mode\": \"off\", \"value\": 0},\n"
+     " \"transfer_function\": {\"color_map\": \"viridis\", \"table_size\": 256,\n"
+     "                       \"opacity\": [[0, 0], [0.5, 0.1], [1, 0.8]]},\n"
+     " \"camera\": {\"azimuth\": 30, \"elevation\": 20, \"fov\": 30, \"distance\": null, \"target\": null}}\n")
+file(WRITE ${_cli_dir}/truncated.json "{\"format\": \"pbvr-view-settings\", \"version\": 1,")
+file(WRITE ${_cli_dir}/future.json "{\"format\": \"pbvr-view-settings\", \"version\": 2}")
 
 # Decodes an image a test wrote and checks its size and that something was drawn.
 add_executable(pbvr_check_image check_image.cpp)
@@ -36,7 +49,7 @@ endfunction()
 # Every option that --help must document; check_help.cmake wants each one at
 # the start of a line of the option list.
 set(_cli_options
-    --output --field --cell-data --info --stats --quiet --help --version
+    --output --field --cell-data --info --stats --settings --quiet --help --version
     --tf --opacity --range
     --particles --subpixel --classification --depth-enhancement --depth-strength --gaussian
     --no-stage-times
@@ -101,7 +114,16 @@ add_test(NAME cli.render_constant_field
          COMMAND ${_cli_exe} ${_cli_dir}/constant_field.pbvm -o ${_cli_dir}/constant.png
                  --size 16x16 --particles 1000 --backend cpu --quiet)
 
+# The settings file gives the size, the TF and 3 progressive frames; --subpixel
+# on the command line wins over its subpixel level.
+add_test(NAME cli.render_settings
+         COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/settings.png --settings ${_cli_dir}/view.json
+                 --subpixel 1 --backend cpu --stats=-)
+set_tests_properties(cli.render_settings PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"frames_accumulated\":3,")
+
 pbvr_cli_check_image(cli.render_options ${_cli_dir}/options.png 40 30 0.1,0.2,0.3)
+pbvr_cli_check_image(cli.render_settings ${_cli_dir}/settings.png 24 16)
 pbvr_cli_check_image(cli.render_untimed ${_cli_dir}/untimed.png 32 24)
 pbvr_cli_check_image(cli.render_orbit ${_cli_dir}/orbit.png 32 32)
 pbvr_cli_check_image(cli.render_tf_file ${_cli_dir}/tf_file.png 32 32)
@@ -179,6 +201,9 @@ pbvr_cli_error_test(unknown_tf 2 ${_cli_spx} ${_cli_out} --tf nosuchpreset)
 pbvr_cli_error_test(opacity_with_tf_file 2
                     ${_cli_spx} ${_cli_out} --tf ${_cli_dir}/ramp.tf --opacity 0.5)
 pbvr_cli_error_test(malformed_tf 1 ${_cli_spx} ${_cli_out} --tf ${_cli_dir}/malformed.tf)
+pbvr_cli_error_test(truncated_settings 1 ${_cli_spx} ${_cli_out} --settings ${_cli_dir}/truncated.json)
+pbvr_cli_error_test(settings_version 1 ${_cli_spx} ${_cli_out} --settings ${_cli_dir}/future.json)
+pbvr_cli_error_test(missing_settings 1 ${_cli_spx} ${_cli_out} --settings ${_cli_dir}/none.json)
 pbvr_cli_error_test(missing_mesh 1 ${_cli_dir}/no_such_mesh.inp ${_cli_out})
 pbvr_cli_error_test(malformed_mesh 1 ${_cli_dir}/malformed.pbvm ${_cli_out})
 pbvr_cli_error_test(nan_mesh 1 ${_cli_dir}/nan_coordinate.pbvm ${_cli_out})

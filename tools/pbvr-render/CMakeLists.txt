@@ -2,12 +2,19 @@
 # folder brings it in (targets resolve across folders at generate time).
 add_subdirectory(${PROJECT_SOURCE_DIR}/tools/common ${PROJECT_BINARY_DIR}/tools/common)
 
-add_executable(pbvr-render main.cpp mesh_input.cpp options.cpp)
-target_link_libraries(pbvr-render PRIVATE pbvr pbvr_tool_support)
-target_compile_options(pbvr-render PRIVATE -Wall -Wextra -Wpedantic)
+# The command line and what it resolves into (mesh, field, TF, range): a
+# library, so that pbvr-view reads meshes and resolves options as pbvr-render does.
+add_library(pbvr_render_input STATIC mesh_input.cpp options.cpp scene_input.cpp)
+target_include_directories(pbvr_render_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pbvr_render_input PUBLIC pbvr pbvr_tool_support)
+target_compile_options(pbvr_render_input PRIVATE -Wall -Wextra -Wpedantic)
 if(PBVR_WITH_VTK)
-  target_sources(pbvr-render PRIVATE vtk_input.cpp)
-  target_link_libraries(pbvr-render PRIVATE pbvr_vtk)
+  target_sources(pbvr_render_input PRIVATE vtk_input.cpp)
+  target_link_libraries(pbvr_render_input PRIVATE pbvr_vtk)
 else()
-  target_sources(pbvr-render PRIVATE vtk_input_absent.cpp)
+  target_sources(pbvr_render_input PRIVATE vtk_input_absent.cpp)
 endif()
+
+add_executable(pbvr-render main.cpp)
+target_link_libraries(pbvr-render PRIVATE pbvr_render_input)
+target_compile_options(pbvr-render PRIVATE -Wall -Wextra -Wpedantic)

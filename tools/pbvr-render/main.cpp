@@ -15,6 +15,7 @@
 #include "options.hpp"
 #include "pbvr/config.hpp"
 #include "pbvr/pbvr.hpp"
+#include "scene_input.hpp"
 #include "stats_json.hpp"
 
 namespace {
@@ -28,49 +29,6 @@ double length(const pbvr::Vec3& v) {
 
 pbvr::Vec3 difference(const pbvr::Vec3& a, const pbvr::Vec3& b) {
   return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-
-// Resolved before the mesh is read, so a misspelt preset fails at once. A
-// preset name wins over a file of the same name (write ./hot for the file).
-pbvr::TransferFunction loadTransferFunction(const Options& options) {
-  const auto& presets = pbvr::TransferFunction::presetNames();
-  if (std::find(presets.begin(), presets.end(), options.transferFunction) != presets.end())
-    return pbvr::TransferFunction::preset(options.transferFunction, options.maxOpacity);
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(options.transferFunction, error)) {
-    std::string names;
-    for (const std::string& name : presets) names += (names.empty() ? "" : ", ") + name;
-    throw UsageError("--tf '" + options.transferFunction +
-                     "' is neither a file nor a preset (presets: " + names + ")");
-  }
-  if (options.maxOpacitySet)
-    throw UsageError("--opacity applies to presets; a TF file sets its own opacities");
-  return pbvr::TransferFunction::load(options.transferFunction);
-}
-
-std::string chooseField(const Options& options, const pbvr::TetMesh& mesh) {
-  if (mesh.fields.empty()) throw pbvr::InvalidMeshError(options.meshPath + " has no point field");
-  if (options.fieldName.empty()) return mesh.fields.front().name;
-  std::string names;
-  for (const pbvr::TetMesh::Field& field : mesh.fields) {
-    if (field.name == options.fieldName) return field.name;
-    names += (names.empty() ? "" : ", ") + field.name;
-  }
-  throw UsageError("--field '" + options.fieldName + "' is not in " + options.meshPath +
-                   " (fields: " + names + ")");
-}
-
-void setRange(pbvr::TransferFunction& tf, const Options& options, const pbvr::Scene& scene) {
-  auto [low, high] = options.range           ? *options.range
-                     : tf.hasExplicitRange() ? std::pair{tf.rangeMin(), tf.rangeMax()}
-                                             : std::pair{scene.scalarMin(), scene.scalarMax()};
-  // A constant field still renders: the TF needs min < max, so widen a little.
-  if (low == high) {
-    const float halfWidth = std::max(std::abs(low) * 1e-3f, 1e-6f);
-    low -= halfWidth;
-    high += halfWidth;
-  }
-  tf.setRange(low, high);
 }
 
 pbvr::Camera buildCamera(const Options& options, const pbvr::Bounds& bounds) {
@@ -162,19 +120,12 @@ int run(const Options& parsed) {
     std::cout << pbvr::cli::meshInfo(options);
     return 0;
   }
-  pbvr::TransferFunction tf = loadTransferFunction(options);
+  pbvr::TransferFunction tf = pbvr::cli::loadTransferFunction(options);
   const pbvr::TetMesh mesh = pbvr::cli::loadMesh(options);
-  const pbvr::Scene scene(mesh.view(), chooseField(options, mesh));
-  if (options.unitDistanceFromMesh) {
-    // As ParaView's scalar opacity unit distance: the mesh's size over the
-    // cube root of its cell count, about one cell across.
-    const pbvr::Bounds& b = scene.bounds();
-    const double diagonal =
-        std::hypot(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
-    options.settings.unitDistance =
-        diagonal / std::cbrt(static_cast<double>(std::max<std::int64_t>(scene.cellCount(), 1)));
-  }
-  setRange(tf, options, scene);
+  const pbvr::Scene scene(mesh.view(), pbvr::cli::chooseField(options, mesh));
+  if (options.unitDistanceFromMesh)
+    options.settings.unitDistance = pbvr::cli::unitDistanceOfMesh(scene);
+  pbvr::cli::setRange(tf, options, scene);
   const pbvr::Camera camera = makeCamera(options, scene);
 
   if (options.reference) return writeReference(options, scene, tf, camera);

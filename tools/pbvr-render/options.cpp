@@ -16,6 +16,7 @@
 #include "command_line.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/transfer_function.hpp"
+#include "view_settings.hpp"
 
 namespace pbvr::cli {
 
@@ -128,6 +129,14 @@ const std::vector<OptionSpec>& optionTable() {
          [](Options& o, std::string_view option, std::string_view value) {
            requireNonEmpty(option, value, "a file name or '-'");
            o.statsPath = value;
+         }},
+        {io, "--settings", "", "FILE",
+         "a pbvr-view settings file (JSON): its size, rendering settings, field, range, "
+         "transfer function, orbit camera and progressive frames apply where the command line "
+         "does not give the option (default: none)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           requireNonEmpty(option, value, "a file name");
+           o.settingsPath = value;
          }},
         {io, "--quiet", "", "", "no summary line on stdout (default: off)",
          [](Options& o, std::string_view, std::string_view) { o.quiet = true; }},
@@ -376,6 +385,52 @@ bool contains(const std::vector<std::string_view>& names, std::string_view name)
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// The settings file's values, each where the command line did not give its
+// option; each one applied counts as given (`seen`), so that the defaults of a
+// bare command line (parseOptions) do not replace it. Its time budget drives
+// pbvr-view's controller only: here the particle budget is the file's.
+void applySettings(Options& o, std::vector<std::string_view>& seen, const tools::ViewSettings& s) {
+  const auto take = [&seen](std::string_view name) {
+    if (contains(seen, name)) return false;
+    seen.push_back(name);
+    return true;
+  };
+  const RenderSettings& r = s.render;
+  if (!s.field.empty() && take("--field")) o.fieldName = s.field;
+  if (s.range && take("--range")) o.range = s.range;
+  if (!contains(seen, "--tf") && !contains(seen, "--opacity")) o.tfDesign = s.tf;
+  if (take("--size")) {
+    o.settings.width = r.width;
+    o.settings.height = r.height;
+  }
+  if (take("--subpixel")) o.settings.subpixelLevel = r.subpixelLevel;
+  if (take("--particles")) o.settings.particleBudget = r.particleBudget;
+  if (take("--density")) o.settings.density = r.density;
+  if (!s.unitDistanceFromMesh && o.settings.density == DensityModel::OpacityCorrect &&
+      take("--unit-distance")) {
+    o.settings.unitDistance = r.unitDistance;
+    o.unitDistanceSet = true;
+  }
+  if (take("--seed")) o.settings.seed = r.seed;
+  if (take("--classification")) o.settings.classification = r.classification;
+  if (take("--background")) o.settings.background = r.background;
+  if (take("--depth-enhancement")) o.settings.depthEnhancement = r.depthEnhancement;
+  if (take("--depth-strength")) o.settings.depthStrength = r.depthStrength;
+  if (take("--gaussian")) o.settings.gaussian = r.gaussian;
+  if (!o.eye) {
+    if (take("--azimuth")) o.azimuthDegrees = s.camera.azimuthDegrees;
+    if (take("--elevation")) o.elevationDegrees = s.camera.elevationDegrees;
+    if (take("--fov")) o.fovYDegrees = s.camera.fovYDegrees;
+    if (s.camera.distance && take("--distance")) o.distance = s.camera.distance;
+    if (s.camera.target && take("--target")) o.target = s.camera.target;
+  }
+  if (!contains(seen, "--target-error") && !contains(seen, "--time-budget") && !o.reference &&
+      take("--frames")) {
+    o.frames = s.progressive ? s.progressiveFrames : 1;
+    o.framesSet = true;
+  }
+}
+
 void checkCombinations(const Options& options, const std::vector<std::string_view>& seen,
                        const std::vector<std::string>& positional) {
   if (positional.empty()) throw UsageError("missing the MESH argument (see --help)");
@@ -467,6 +522,8 @@ Options parseOptions(int argc, const char* const* argv) {
   }
   commandLine.parse(argc, argv);
   if (options.help || options.version) return options;
+  if (!options.settingsPath.empty())
+    applySettings(options, seen, tools::readViewSettings(options.settingsPath));
   // The defaults a bare command line gets (docs/defaults.md): the
   // opacity-correct model over a unit distance taken from the mesh, and
   // frames until the estimated error is 0.01 or 500 ms have passed. The

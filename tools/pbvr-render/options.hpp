@@ -15,6 +15,7 @@
 #include "pbvr/camera.hpp"
 #include "pbvr/render_settings.hpp"
 #include "pbvr/renderer.hpp"
+#include "tf_design.hpp"
 
 namespace pbvr::cli {
 
@@ -36,6 +37,11 @@ struct Options {
   bool info = false;
   /// A preset name, else an existing file (TransferFunction::load).
   std::string transferFunction = "rainbow";
+  /// --settings: a pbvr-view settings file (tools/common/view_settings.hpp).
+  std::string settingsPath;
+  /// The settings file's transfer function, when --tf and --opacity were not
+  /// given: it replaces `transferFunction`.
+  std::optional<tools::TfDesign> tfDesign;
   /// Peak opacity of a preset's ramp, in [0, 1].
   float maxOpacity = 1.0f;
   bool maxOpacitySet = false;  // --opacity was given (an error with a TF file)
