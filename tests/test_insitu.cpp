@@ -183,6 +183,31 @@ TEST_P(InSitu, TheContextReadsPackedArraysInPlaceAndUpdatesAsAFreshRender) {
             static_cast<std::uint64_t>(16 * solver.points() + 16 * solver.cells()));
 }
 
+TEST_P(InSitu, ASnapshotLetsTheSolverOverwriteTheFieldAtOnce) {
+  SolverArrays solver(test::spxMesh());
+  InSituContext context({.backend = GetParam(), .snapshotFields = true});
+  context.setSettings(smallFrame());
+  context.shareMesh(solver.pointsView(), solver.tetsView());
+  context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  solver.advance();
+  context.updateField("density");
+  const std::vector<float> rendered = solver.density;
+  // The solver writes its next step before the frame runs (and during it).
+  solver.advance();
+  context.renderAsync();
+  std::fill(solver.density.begin(), solver.density.end(), 1e30f);
+  context.waitFrame();
+  // The field's two copies since the last frame (shared, then updated) and
+  // nothing else: the mesh is read in place.
+  EXPECT_EQ(context.stats().bytesConverted, static_cast<std::uint64_t>(2 * 4 * solver.points()));
+
+  InSituContext reference({.backend = GetParam()});
+  reference.setSettings(smallFrame());
+  reference.shareMesh(solver.pointsView(), solver.tetsView());
+  reference.shareField("density", ArrayView::of(rendered.data(), solver.points()));
+  EXPECT_TRUE(identical(reference.render(), context.image()));
+}
+
 TEST_P(InSitu, InvalidCallsChangeNothing) {
   SolverArrays solver(test::spxMesh());
   InSituContext context({.backend = GetParam()});

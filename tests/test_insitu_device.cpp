@@ -177,6 +177,24 @@ TEST_F(InSituDevice, AnUpdateInPlaceRendersAsAFreshContext) {
   EXPECT_TRUE(identical(fresh->render(), updated));
 }
 
+TEST_F(InSituDevice, ASnapshotCopiesTheFieldOnTheDeviceAndFreesTheSolversArray) {
+  HostArrays host;
+  DeviceMesh device(host);
+  InSituContext gpu({.backend = BackendKind::Cuda, .snapshotFields = true});
+  gpu.setSettings(settings());
+  device.share(gpu);
+  gpu.renderAsync();
+  // The solver overwrites its field while the frame runs: the frame reads the copy.
+  device.field.write(std::vector<float>(host.field.size(), 1e30f));
+  gpu.waitFrame();
+  EXPECT_EQ(gpu.stats().bytesUploaded, 0u);
+  EXPECT_EQ(gpu.stats().bytesConverted, static_cast<std::uint64_t>(4 * host.points()));
+  device.field.write(host.field);
+  auto reference = context();
+  device.share(*reference);
+  EXPECT_TRUE(identical(reference->render(), gpu.image()));
+}
+
 TEST_F(InSituDevice, AnAsynchronousFrameAfterTheSolversEventGivesTheSynchronousImage) {
   const HostArrays host;
   DeviceMesh device(host);

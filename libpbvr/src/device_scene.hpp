@@ -20,8 +20,10 @@ class DeviceSceneBuilder {
   /// A mesh-only Scene; every array in GPU memory of the current device.
   /// Throws InvalidMeshError as validateMesh does.
   static Scene mesh(const PointsView& points, const TetsView& tets);
-  /// `mesh` (a device Scene) with `field`, in GPU memory. Throws InvalidMeshError.
-  static Scene withField(const Scene& mesh, const FieldView& field);
+  /// `mesh` (a device Scene) with `field`, in GPU memory; `copy`: into the
+  /// Scene's own memory even when it could be read in place (a snapshot).
+  /// Throws InvalidMeshError.
+  static Scene withField(const Scene& mesh, const FieldView& field, bool copy = false);
 };
 
 }  // namespace pbvr::detail

@@ -8,7 +8,7 @@ Scene DeviceSceneBuilder::mesh(const PointsView&, const TetsView&) {
   throw UnsupportedError("this pbvr was built without CUDA: arrays in GPU memory cannot be read");
 }
 
-Scene DeviceSceneBuilder::withField(const Scene&, const FieldView&) {
+Scene DeviceSceneBuilder::withField(const Scene&, const FieldView&, bool) {
   throw UnsupportedError("this pbvr was built without CUDA: arrays in GPU memory cannot be read");
 }
 

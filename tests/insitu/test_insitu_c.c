@@ -206,6 +206,39 @@ static void updates(void) {
   CHECK_OK(pbvr_context_destroy(ctx));
 }
 
+/* PBVR_SNAPSHOT_FIELDS: the solver overwrites its field right after the
+ * update; the frame shows the values of the update. An unknown flag is an
+ * invalid argument. */
+static void snapshots(void) {
+  pbvr_frame_stats stats;
+  float values[POINTS];
+  int i;
+  pbvr_context ctx = 0, plain;
+  pbvr_array ax = floats(x, POINTS, 0), ay = floats(y, POINTS, 0), az = floats(z, POINTS, 0);
+  pbvr_array at = indices(tets, PBVR_TYPE_INT32, 4 * CELLS), af = floats(values, POINTS, 0);
+  CHECK(pbvr_context_create(backend, 4u, &ctx) == PBVR_STATUS_INVALID_ARGUMENT);
+  CHECK_OK(pbvr_context_create(backend, PBVR_SNAPSHOT_FIELDS, &ctx));
+  CHECK_OK(pbvr_set_image_size(ctx, WIDTH, HEIGHT));
+  CHECK_OK(pbvr_set_particle_budget(ctx, 2e5));
+  for (i = 0; i < POINTS; ++i) values[i] = field[i];
+  CHECK_OK(pbvr_share_mesh(ctx, &ax, &ay, &az, &at, CELLS));
+  CHECK_OK(pbvr_share_field(ctx, "f", &af));
+  for (i = 0; i < POINTS; ++i) values[i] = -1e30f; /* the solver's next step */
+  CHECK_OK(pbvr_render_async(ctx, NULL));
+  CHECK_OK(pbvr_frame_wait(ctx));
+  CHECK_OK(pbvr_copy_image(ctx, packed, (int64_t)WIDTH * HEIGHT * 4));
+  CHECK_OK(pbvr_get_frame_stats(ctx, &stats));
+  CHECK(stats.bytes_converted == sizeof(float) * POINTS); /* the copy of the field */
+  plain = newContext();
+  af = floats(field, POINTS, 0);
+  CHECK_OK(pbvr_share_mesh(plain, &ax, &ay, &az, &at, CELLS));
+  CHECK_OK(pbvr_share_field(plain, "f", &af));
+  renderInto(plain, other, &stats);
+  CHECK(sameImage(packed, other));
+  CHECK_OK(pbvr_context_destroy(plain));
+  CHECK_OK(pbvr_context_destroy(ctx));
+}
+
 static void invalidCalls(void) {
   pbvr_context ctx = newContext(), dead;
   pbvr_array ax = floats(x, POINTS, 0), ay = floats(y, POINTS, 0), az = floats(z, POINTS, 0);
@@ -341,6 +374,7 @@ int main(int argc, char** argv) {
   makeMesh();
   layouts();
   updates();
+  snapshots();
   invalidCalls();
   asynchronous();
   progressive();

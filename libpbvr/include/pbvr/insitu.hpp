@@ -8,7 +8,8 @@
 // converted once into the context's own arrays, and FrameStats::bytesConverted
 // of the next frame says how many bytes that took.
 //
-// The lifetime rule: every array shared with the context is read by
+// The lifetime rule (InSituOptions::snapshotFields relaxes it for fields):
+// every array shared with the context is read by
 // shareMesh/shareField (validation, volumes, range) and, when it was read in
 // place, again by every render() until the mesh or field is shared anew or the
 // context is destroyed. Between two calls the solver may write new values into
@@ -79,6 +80,12 @@ struct InSituOptions {
   /// CUDA backend: the solver's cudaStream_t to render on (in its order, at
   /// its priority), or null for a stream of pbvr's own at the lowest priority.
   void* cudaStream = nullptr;
+  /// Snapshot the fields: shareField and updateField copy the field's values
+  /// into the context's own buffer (on the GPU, device to device) before they
+  /// return, so the solver may overwrite its array at once, even while a
+  /// frame is in flight. The copies are counted in FrameStats::bytesConverted.
+  /// The mesh is still read in place.
+  bool snapshotFields = false;
 };
 
 class InSituContext {
@@ -182,6 +189,7 @@ class InSituContext {
   std::optional<std::chrono::steady_clock::time_point> lastFrameStart_, lastFrameEnd_;
   bool inFlight_ = false;
   std::string stoppedBy_;
+  bool snapshotFields_ = false;
 };
 
 }  // namespace pbvr

@@ -88,6 +88,11 @@ typedef uint64_t pbvr_context;
 
 /* flags of pbvr_context_create */
 #define PBVR_PROGRESSIVE 1u /* average frames while field, view and settings stay */
+/* pbvr_share_field and pbvr_update_field copy the values into the context's
+ * own buffer (device to device for GPU arrays) before they return: the solver
+ * may overwrite the field at once, even during an asynchronous frame. The
+ * copies count in bytes_converted. */
+#define PBVR_SNAPSHOT_FIELDS 2u
 
 pbvr_status pbvr_context_create(int32_t backend, uint32_t flags, pbvr_context* out);
 /* The same, rendering on the solver's cudaStream_t (its order, its priority)

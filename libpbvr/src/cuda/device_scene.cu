@@ -193,12 +193,12 @@ std::atomic<std::uint64_t> nextDeviceId{1ull << 62};  // apart from the host Sce
 /// throws for a value that does not fit float. Returns the bytes converted.
 std::int64_t deviceFloats(const ArrayView& values, const std::string& what,
                           DeviceBuffer<float>& storage, const float*& out,
-                          unsigned long long* firstBad) {
+                          unsigned long long* firstBad, bool copy = false) {
   const std::int64_t n = values.count;
   PBVR_CUDA_CHECK(cudaMemset(firstBad, 0xff, sizeof(unsigned long long)));
   std::int64_t converted = 0;
   float* target = nullptr;
-  if (readableInPlace(values)) {
+  if (readableInPlace(values) && !copy) {
     out = static_cast<const float*>(values.data);
   } else {
     storage.reserve(static_cast<std::size_t>(n));
@@ -302,7 +302,7 @@ Scene DeviceSceneBuilder::mesh(const PointsView& points, const TetsView& tets) {
   return scene;
 }
 
-Scene DeviceSceneBuilder::withField(const Scene& mesh, const FieldView& field) {
+Scene DeviceSceneBuilder::withField(const Scene& mesh, const FieldView& field, bool copy) {
   if (!mesh.onDevice()) throw InvalidArgumentError("withField needs a device scene");
   checkArray(field.values, "field '" + field.name + "'", mesh.pointCount());
   auto storage = std::make_shared<FieldStorage>();
@@ -312,7 +312,7 @@ Scene DeviceSceneBuilder::withField(const Scene& mesh, const FieldView& field) {
   Scene scene;
   scene.mesh_ = mesh.mesh_;
   scene.bytesConverted_ = deviceFloats(field.values, "field '" + field.name + "'", storage->values,
-                                       values, scratch.data());
+                                       values, scratch.data(), copy);
   auto built = std::make_shared<Scene::Field>();
   built->name = field.name;
   built->values = {values, static_cast<std::size_t>(mesh.pointCount())};

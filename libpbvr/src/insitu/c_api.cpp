@@ -137,13 +137,17 @@ pbvr_status pbvr_context_create_on_stream(int32_t backend, uint32_t flags, void*
     require(backend >= PBVR_BACKEND_AUTO && backend <= PBVR_BACKEND_CUDA,
             "pbvr_context_create: backend " + std::to_string(backend) +
                 " is not PBVR_BACKEND_AUTO, _CPU or _CUDA");
-    require((flags & ~PBVR_PROGRESSIVE) == 0,
-            "pbvr_context_create: unknown flags " + std::to_string(flags & ~PBVR_PROGRESSIVE));
+    constexpr uint32_t kKnownFlags = PBVR_PROGRESSIVE | PBVR_SNAPSHOT_FIELDS;
+    require((flags & ~kKnownFlags) == 0,
+            "pbvr_context_create: unknown flags " + std::to_string(flags & ~kKnownFlags));
     static constexpr pbvr::BackendKind kKinds[] = {pbvr::BackendKind::Auto, pbvr::BackendKind::Cpu,
                                                    pbvr::BackendKind::Cuda};
     auto box = std::make_shared<Box>();
     box->context = std::make_unique<InSituContext>(
-        pbvr::InSituOptions{kKinds[backend], (flags & PBVR_PROGRESSIVE) != 0, cuda_stream});
+        pbvr::InSituOptions{.backend = kKinds[backend],
+                            .progressive = (flags & PBVR_PROGRESSIVE) != 0,
+                            .cudaStream = cuda_stream,
+                            .snapshotFields = (flags & PBVR_SNAPSHOT_FIELDS) != 0});
     std::lock_guard<std::mutex> lock(gRegistryMutex);
     const pbvr_context handle = gNextHandle++;
     gRegistry.emplace(handle, std::move(box));

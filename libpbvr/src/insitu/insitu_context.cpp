@@ -21,7 +21,8 @@ double milliseconds(std::chrono::steady_clock::time_point from,
 constexpr std::uint64_t kMinimumTimedBudget = 10'000;
 }  // namespace
 
-InSituContext::InSituContext(const InSituOptions& options) : renderer_(options.backend) {
+InSituContext::InSituContext(const InSituOptions& options)
+    : renderer_(options.backend), snapshotFields_(options.snapshotFields) {
   if (options.progressive) progressive_.emplace(renderer_.backend());
 }
 
@@ -74,8 +75,8 @@ Scene InSituContext::withField(const FieldView& field) const {
     throw InvalidArgumentError("field '" + field.name + "' is in " + (device ? "GPU" : "host") +
                                " memory, the mesh in " + (device ? "host" : "GPU") +
                                " memory: share both from one");
-  return device ? detail::DeviceSceneBuilder::withField(*mesh_, field)
-                : Scene(*mesh_, field, SceneArrays::Borrow);
+  return device ? detail::DeviceSceneBuilder::withField(*mesh_, field, snapshotFields_)
+                : Scene(*mesh_, field, snapshotFields_ ? SceneArrays::Copy : SceneArrays::Borrow);
 }
 
 InSituContext::SharedField& InSituContext::field(std::string_view name) {
