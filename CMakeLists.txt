@@ -107,6 +107,9 @@ if(PBVR_WITH_RFA)
   endif()
   add_subdirectory(examples/rfa_sim)
 endif()
+if(PBVR_WITH_GUI)
+  add_subdirectory(gui)
+endif()
 if(PBVR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
@@ -114,9 +117,9 @@ endif()
 foreach(_feature CUDA VTK MPI GUI RFA GMSH)
   message(STATUS "pbvr: PBVR_WITH_${_feature} = ${PBVR_WITH_${_feature}}")
 endforeach()
-if(PBVR_WITH_MPI OR PBVR_WITH_GUI)
-  message(STATUS "pbvr: MPI compositing and the GUI arrive with later issues; "
-                 "these options only record what was found for now")
+if(PBVR_WITH_MPI)
+  message(STATUS "pbvr: MPI compositing arrives with a later issue; "
+                 "this option only records what was found for now")
 endif()
 
 # --- install and find_package(pbvr) ---

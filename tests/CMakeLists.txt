@@ -65,7 +65,8 @@ gtest_discover_tests(pbvr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # tools/common (the programs' command line and stats JSON): its own binary, so
 # the library's tests link neither CLI11 nor nlohmann-json.
-add_executable(pbvr_tool_tests tools/test_command_line.cpp tools/test_stats_json.cpp)
+add_executable(pbvr_tool_tests tools/test_command_line.cpp tools/test_stats_json.cpp
+                               tools/test_view_settings.cpp)
 target_link_libraries(pbvr_tool_tests PRIVATE pbvr_tool_support nlohmann_json::nlohmann_json
                       GTest::gtest GTest::gtest_main)
 gtest_discover_tests(pbvr_tool_tests DISCOVERY_TIMEOUT 60)
@@ -89,7 +90,10 @@ if(CLANG_FORMAT)
        ${PROJECT_SOURCE_DIR}/tests/*.hpp
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tools/*.hpp
        ${PROJECT_SOURCE_DIR}/tools/*.cpp ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp
-       ${PROJECT_SOURCE_DIR}/adapters/*.hpp ${PROJECT_SOURCE_DIR}/adapters/*.cpp)
+       ${PROJECT_SOURCE_DIR}/adapters/*.hpp ${PROJECT_SOURCE_DIR}/adapters/*.cpp
+       ${PROJECT_SOURCE_DIR}/gui/include/*.hpp ${PROJECT_SOURCE_DIR}/gui/src/*.hpp
+       ${PROJECT_SOURCE_DIR}/gui/src/*.cpp ${PROJECT_SOURCE_DIR}/gui/viewer/*.hpp
+       ${PROJECT_SOURCE_DIR}/gui/viewer/*.cpp ${PROJECT_SOURCE_DIR}/gui/tests/*.cpp)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run --Werror ${_pbvr_sources})
 endif()
 

@@ -295,7 +295,11 @@ Camera orbitCamera(const OrbitView& view, const Bounds& bounds, double aspect) {
 }
 
 ViewSettings::ViewSettings() {
+  render.width = 1280;
+  render.height = 800;
   render.density = DensityModel::OpacityCorrect;
+  // pbvr-render's cap in this model: one that only a runaway setting reaches.
+  render.particleBudget = 1'000'000'000;
 }
 
 ViewSettings parseViewSettings(std::string_view json, std::string_view sourceName) {

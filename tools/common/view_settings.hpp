@@ -68,8 +68,9 @@ struct ViewSettings {
   TfDesign tf;
   OrbitView camera;
 
-  /// The defaults pbvr-render gives a bare command line, where they apply:
-  /// opacity-correct density over the mesh's unit distance.
+  /// The defaults pbvr-render gives a bare command line, where they apply
+  /// (opacity-correct density over the mesh's unit distance, a 1e9 cap), at
+  /// pbvr-view's window size, 1280x800.
   ViewSettings();
   bool operator==(const ViewSettings&) const = default;
 };
