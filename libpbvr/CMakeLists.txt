@@ -6,6 +6,8 @@ configure_file(config.hpp.in ${PROJECT_BINARY_DIR}/generated/pbvr/config.hpp)
 add_library(pbvr STATIC
   src/camera.cpp
   src/budget_inputs.cpp
+  src/exact_sum.cpp
+  src/expected_candidates.cpp
   src/frame_plan.cpp
   src/huge_pages.cpp
   src/image_metrics.cpp
@@ -14,6 +16,7 @@ add_library(pbvr STATIC
   src/progressive.cpp
   src/render_settings.cpp
   src/renderer.cpp
+  src/renderer_keys.cpp
   src/scene.cpp
   src/insitu/insitu_context.cpp
   src/insitu/c_api.cpp

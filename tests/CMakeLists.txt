@@ -37,6 +37,8 @@ add_executable(pbvr_tests
   test_thread_pool.cpp
   test_transfer_function.cpp
   test_work_skipping.cpp
+  test_exact_sum.cpp
+  test_keys.cpp
   stress/test_numerics_depth_keys.cpp
   stress/test_numerics_progressive.cpp
   stress/test_numerics_random_streams.cpp

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/budget.hpp"
 #include "core/opacity_density.hpp"
 #include "core/projection.hpp"
 #include "core/superimpose.hpp"
@@ -28,6 +29,11 @@ struct FramePlan {
   /// total is capped at particleBudget).
   double candidatesPerBoundVolume = 0.0;
   std::uint64_t particleBudget = 0;
+  /// A part of a mesh (Renderer::renderKeys): the whole mesh's expected
+  /// candidates (128-bit fixed point), which the cap scales by instead of
+  /// the scene's own.
+  bool domainCandidates = false;
+  Sum128 domainCandidateSum{};
   ClassificationMode classification = kPost;
   int threads = 0;
   bool gaussian = false;
@@ -45,6 +51,11 @@ struct FramePlan {
 
   std::uint64_t subpixelCount() const {
     return static_cast<std::uint64_t>(width) * level * static_cast<std::uint64_t>(height) * level;
+  }
+  /// The expected candidates the cap scales by: the whole mesh's when the
+  /// plan has them, else `local` (the scene's).
+  double capTotal(double local) const {
+    return domainCandidates ? fixedTotal(domainCandidateSum.hi, domainCandidateSum.lo) : local;
   }
   /// The TF for kernels, reading `table` (the backend's copy of tfTable).
   TfView tfView(const Rgba* table) const {
@@ -72,6 +83,14 @@ class Backend {
     render(scene, plan, frame);
   }
   virtual bool ready() { return true; }
+  /// Renders the frame's subpixel keys into `keys` (sized by the caller) and
+  /// marks the tiles that hold one; fills keys.stats as render does.
+  virtual void renderKeys(const Scene& scene, const FramePlan& plan, KeyFrame& keys) = 0;
+  /// The exact sum of the scene's cells' expected candidates for the frame
+  /// (core/budget.hpp). By default computed on the host's threads with the
+  /// core functions (renderer.cpp); the CPU backend keeps the bounds it
+  /// makes for the frame that follows.
+  virtual Sum128 expectedCandidateSum(const Scene& scene, const FramePlan& plan);
   virtual void complete(Frame& /*frame*/) {}
   /// Throws OutOfMemoryError when the frame's largest arrays cannot fit. The
   /// renderer calls it before it allocates the host image of

@@ -44,8 +44,9 @@ void BudgetCache::boundsMade(BoundInputs inputs) {
   haveMeans_ = haveCounts_ = false;
 }
 
-void BudgetCache::meansMade(std::uint64_t budget) {
+void BudgetCache::meansMade(std::uint64_t budget, const DomainKey& domain) {
   meansBudget_ = budget;
+  domain_ = domain;
   haveMeans_ = true;
 }
 

@@ -33,6 +33,18 @@ struct BoundInputs {
   bool sameAs(const BoundInputs& other) const;
 };
 
+/// What a part of a mesh's means depend on beyond its own inputs: the whole
+/// mesh's expected candidates, which the cap scales by (FramePlan::
+/// domainCandidates).
+struct DomainKey {
+  bool given = false;
+  std::uint64_t hi = 0, lo = 0;
+  static DomainKey of(const FramePlan& plan) {
+    return {plan.domainCandidates, plan.domainCandidateSum.hi, plan.domainCandidateSum.lo};
+  }
+  bool operator==(const DomainKey&) const = default;
+};
+
 /// Remembers the inputs of the bounds and counts a backend holds.
 class BudgetCache {
  public:
@@ -43,15 +55,16 @@ class BudgetCache {
   /// True when, in addition, the cells' means were made with this budget
   /// (a backend that keeps means apart from the counts: a new seed redraws
   /// only the counts).
-  bool meansValid(const BoundInputs& inputs, std::uint64_t budget) const {
-    return haveMeans_ && boundsValid(inputs) && meansBudget_ == budget;
+  bool meansValid(const BoundInputs& inputs, std::uint64_t budget, const DomainKey& domain) const {
+    return haveMeans_ && boundsValid(inputs) && meansBudget_ == budget && domain_ == domain;
   }
   /// True when, in addition, the counts were made with this seed and budget.
-  bool countsValid(const BoundInputs& inputs, std::uint64_t seed, std::uint64_t budget) const {
-    return haveCounts_ && boundsValid(inputs) && seed_ == seed && budget_ == budget;
+  bool countsValid(const BoundInputs& inputs, std::uint64_t seed, std::uint64_t budget,
+                   const DomainKey& domain) const {
+    return haveCounts_ && meansValid(inputs, budget, domain) && seed_ == seed && budget_ == budget;
   }
   void boundsMade(BoundInputs inputs);
-  void meansMade(std::uint64_t budget);
+  void meansMade(std::uint64_t budget, const DomainKey& domain);
   void countsMade(std::uint64_t seed, std::uint64_t budget);
   /// Before recomputing into the buffers: they no longer match anything.
   void invalidate() { haveBounds_ = haveMeans_ = haveCounts_ = false; }
@@ -62,6 +75,7 @@ class BudgetCache {
   BoundInputs bounds_;
   bool haveBounds_ = false, haveMeans_ = false, haveCounts_ = false;
   std::uint64_t meansBudget_ = 0, seed_ = 0, budget_ = 0;
+  DomainKey domain_;
 };
 
 }  // namespace pbvr::detail

@@ -64,7 +64,7 @@ Camera cameraInSceneFrame(const Camera& camera, const Scene& scene) {
 }
 
 FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Camera& worldCamera,
-                        const RenderSettings& settings) {
+                        const RenderSettings& settings, const DomainTotals* domain) {
   settings.validate();
   worldCamera.validate();
   // The scene's float points are relative to its origin: so is the camera.
@@ -95,6 +95,15 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   plan.stageTimes = settings.stageTimes;
   plan.tfTable = &tf.table();
   plan.particleBudget = settings.particleBudget;
+  double totalVolume = scene.totalVolume();
+  if (domain != nullptr) {
+    if (!(std::isfinite(domain->totalVolume) && domain->totalVolume > 0.0))
+      throw InvalidArgumentError("the whole mesh's total volume must be finite and > 0, not " +
+                                 std::to_string(domain->totalVolume));
+    totalVolume = domain->totalVolume;
+    plan.domainCandidates = true;
+    plan.domainCandidateSum = {domain->expectedCandidates.hi, domain->expectedCandidates.lo};
+  }
   if (settings.density == DensityModel::OpacityCorrect) {
     plan.density = kOpacityDensity;
     auto clamped = std::make_shared<std::vector<Rgba>>(tf.table());
@@ -108,10 +117,9 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
                                    settings.height * settings.subpixelLevel);
 
   const double focal = plan.projection.focal;
-  plan.candidatesPerBoundVolume =
-      plan.density == kOpacityDensity
-          ? focal * focal / settings.unitDistance
-          : static_cast<double>(settings.particleBudget) / scene.totalVolume();
+  plan.candidatesPerBoundVolume = plan.density == kOpacityDensity
+                                      ? focal * focal / settings.unitDistance
+                                      : static_cast<double>(settings.particleBudget) / totalVolume;
 
   SuperimposeView& s = plan.superimpose;
   s.width = settings.width;
@@ -122,8 +130,10 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   s.depthEnhancement = settings.depthEnhancement ? 1 : 0;
   s.depthStrength = settings.depthStrength;
   const Vec3 forward = normalized(sub(camera.target, camera.eye));
-  const double centerDepth = dot(sub(scene.bounds().center(), worldCamera.eye), forward);
-  const double radius = scene.bounds().radius() > 0.0 ? scene.bounds().radius() : 1.0;
+  // The whole mesh's bounds (a part of it spans the same depth range).
+  const Bounds& bounds = scene.domainBounds();
+  const double centerDepth = dot(sub(bounds.center(), worldCamera.eye), forward);
+  const double radius = bounds.radius() > 0.0 ? bounds.radius() : 1.0;
   s.depthNear = static_cast<float>(centerDepth - radius);
   s.depthInvRange = static_cast<float>(1.0 / (2.0 * radius));
 

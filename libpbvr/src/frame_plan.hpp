@@ -17,7 +17,9 @@ ProjectionView makeProjection(const Camera& camera, int widthSub, int heightSub)
 /// `camera` moved by -scene.origin(): in the frame of the scene's float points.
 Camera cameraInSceneFrame(const Camera& camera, const Scene& scene);
 
+/// `domain`: a part of a mesh (Renderer::renderKeys), whose V_grid and cap
+/// are the whole mesh's; null for a scene rendered on its own.
 FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Camera& camera,
-                        const RenderSettings& settings);
+                        const RenderSettings& settings, const DomainTotals* domain = nullptr);
 
 }  // namespace pbvr::detail

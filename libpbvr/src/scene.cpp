@@ -44,6 +44,12 @@ std::int64_t floats(const ArrayView& array, SceneArrays arrays, double shift,
   return static_cast<std::int64_t>(count * sizeof(float));
 }
 
+bool contains(const Bounds& outer, const Bounds& inner) {
+  for (int k = 0; k < 3; ++k)
+    if (!(outer.min[k] <= inner.min[k] && inner.max[k] <= outer.max[k])) return false;
+  return true;
+}
+
 }  // namespace
 
 Scene::Scene(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays) {
@@ -55,13 +61,24 @@ Scene::Scene(const TetMeshView& mesh, std::string_view fieldName, SceneArrays ar
   takeField(*mesh.findField(fieldName), arrays);
 }
 
+Scene::Scene(const TetMeshView& mesh, std::string_view fieldName, const Subdomain& subdomain,
+             SceneArrays arrays) {
+  if (fieldName.empty()) {
+    if (mesh.fields.empty()) throw InvalidMeshError("the mesh has no fields to render");
+    fieldName = mesh.fields.front().name;
+  }
+  takeMesh(mesh, fieldName, arrays, &subdomain);
+  takeField(*mesh.findField(fieldName), arrays);
+}
+
 Scene::Scene(const PointsView& points, const TetsView& tets, SceneArrays arrays) {
   takeMesh(TetMeshView{points, tets, {}}, {}, arrays);
   field_ = std::make_shared<Field>();
   id_ = nextSceneId.fetch_add(1);
 }
 
-void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays) {
+void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays,
+                     const Subdomain* subdomain) {
   const std::int64_t points = mesh.points.count();
   if (points > std::numeric_limits<std::int32_t>::max() ||
       mesh.tets.cellCount > std::numeric_limits<std::int32_t>::max())
@@ -92,14 +109,18 @@ void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneA
           }
         }
         built->bounds = {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+        built->domainBounds = built->bounds;
+        if (subdomain != nullptr) takeSubdomain(*subdomain, mesh.tets.cellCount, *built);
         // Far from the origin against its size, a mesh loses its shape in
         // float (a unit box at 1e7 has 1-unit steps) and the projection
         // cancels digits: such a mesh is stored relative to its centre, in
         // double, and the renderers move the camera by the same amount.
-        const Vec3 centre = built->bounds.center();
+        // From the whole mesh's bounds: a subdomain gets the whole mesh's
+        // origin, so its float points are the whole mesh's, bit for bit.
+        const Vec3 centre = built->domainBounds.center();
         const double far =
             std::max({std::abs(centre[0]), std::abs(centre[1]), std::abs(centre[2])});
-        if (far > kFarFromTheOrigin * std::max(built->bounds.radius(), 1e-300))
+        if (far > kFarFromTheOrigin * std::max(built->domainBounds.radius(), 1e-300))
           built->origin = centre;
         bytesConverted_ += floats(mesh.points.x, arrays, built->origin[0], built->px, built->ownX);
         bytesConverted_ += floats(mesh.points.y, arrays, built->origin[1], built->py, built->ownY);
@@ -118,11 +139,31 @@ void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneA
           built->tets = built->ownTets;
           bytesConverted_ += 16 * cells;
         }
-        for (double v : built->cellVolume) built->totalVolume += v;
+        for (double v : built->cellVolume) built->volumeSum.add(v);
+        built->totalVolume = built->volumeSum.value();
       });
-  if (!(built->totalVolume > 0.0)) throw InvalidMeshError("every cell of the mesh is degenerate");
+  if (subdomain == nullptr && !(built->totalVolume > 0.0))
+    throw InvalidMeshError("every cell of the mesh is degenerate");
   built->id = nextSceneId.fetch_add(1);
   mesh_ = std::move(built);
+}
+
+void Scene::takeSubdomain(const Subdomain& subdomain, std::int64_t cells, Mesh& built) {
+  if (!subdomain.cellIds.empty() && static_cast<std::int64_t>(subdomain.cellIds.size()) != cells)
+    throw InvalidArgumentError("the subdomain gives " + std::to_string(subdomain.cellIds.size()) +
+                               " global cell ids for " + std::to_string(cells) + " cells");
+  if (subdomain.firstCellId < 0)
+    throw InvalidArgumentError("the subdomain's first cell id is negative");
+  for (std::size_t c = 0; c < subdomain.cellIds.size(); ++c)
+    if (subdomain.cellIds[c] < 0)
+      throw InvalidArgumentError("global cell id of cell " + std::to_string(c) + " is negative (" +
+                                 std::to_string(subdomain.cellIds[c]) + ")");
+  if (cells > 0 && !contains(subdomain.bounds, built.bounds))
+    throw InvalidArgumentError(
+        "the subdomain's bounds (the whole mesh's) do not contain the subdomain's points");
+  built.cellIds.assign(subdomain.cellIds.begin(), subdomain.cellIds.end());
+  built.firstCellId = subdomain.firstCellId;
+  built.domainBounds = subdomain.bounds;
 }
 
 Scene::Scene(const Scene& mesh, const FieldView& field, SceneArrays arrays) : mesh_(mesh.mesh_) {

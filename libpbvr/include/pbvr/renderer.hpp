@@ -12,6 +12,7 @@
 
 #include "pbvr/camera.hpp"
 #include "pbvr/image.hpp"
+#include "pbvr/keys.hpp"
 #include "pbvr/render_settings.hpp"
 #include "pbvr/scene.hpp"
 #include "pbvr/stats.hpp"
@@ -85,6 +86,32 @@ class Renderer {
   /// throws before anything is enqueued.
   void renderAsync(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                    const RenderSettings& settings, Frame& frame, void* waitEvent = nullptr);
+  // --- Frames of a part of a mesh, as keys (pbvr/keys.hpp; pbvr/mpi.hpp) ---
+
+  /// Opacity-correct mode: this scene's share of the frame's expected
+  /// candidates, exact; the sum over the parts is DomainTotals::
+  /// expectedCandidates. The CPU backend keeps the bounds it computes for
+  /// the renderKeys that follows. Throws as render does.
+  CandidateSum expectedCandidates(const Scene& scene, const TransferFunction& tf,
+                                  const Camera& camera, const RenderSettings& settings,
+                                  const DomainTotals& domain);
+  /// Renders the scene's subpixel keys into `keys` (no superimposing, no
+  /// Gaussian), its cells given the means the whole mesh's frame gives them
+  /// (`domain`); reuses its memory from frame to frame. Throws as render
+  /// does, and InvalidArgumentError for a totalVolume that is not > 0.
+  void renderKeys(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                  const RenderSettings& settings, const DomainTotals& domain, KeyFrame& keys);
+  /// Superimposes the keys of the image's pixels `rect` ((rect.width * l) x
+  /// (rect.height * l), row-major) into `out` (rect.width x rect.height), with
+  /// the Gaussian when the settings ask for it, clamped at the rectangle's
+  /// edges: a rectangle with a one-pixel margin inside the image, cropped,
+  /// gives the whole image's pixels. On the host's threads, whatever the
+  /// backend (the same core function both backends superimpose with).
+  /// `scene` gives the depth range (Scene::domainBounds) and origin.
+  void superimposeKeys(const std::vector<std::uint64_t>& keys, const PixelRect& rect,
+                       const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                       const RenderSettings& settings, Image& out);
+
   /// True when no frame is in flight or the GPU has finished it (never waits).
   bool frameReady();
   /// Waits for the frame in flight and completes it (stats, host image).

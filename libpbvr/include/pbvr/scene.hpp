@@ -19,6 +19,12 @@
 // bounds with `scene` (same meshId(), new id()): backends keep what depends on
 // the mesh and recompute only what depends on the field.
 //
+// A subdomain Scene (Scene(mesh, field, Subdomain)) is one process's part of
+// a larger mesh that several render together (pbvr/mpi.hpp): its cells carry
+// the global ids the whole mesh gives them, which key their random numbers,
+// and its float coordinates are relative to the whole mesh's origin, so its
+// cells draw exactly the particles the whole mesh's Scene draws for them.
+//
 // A Scene is immutable and may be shared by renderers and threads.
 #pragma once
 
@@ -30,11 +36,24 @@
 #include <vector>
 
 #include "pbvr/camera.hpp"
+#include "pbvr/exact_sum.hpp"
 #include "pbvr/mesh.hpp"
 
 namespace pbvr {
 
 enum class SceneArrays { Copy, Borrow };
+
+/// Where a Scene's cells sit in the whole mesh that several processes render.
+struct Subdomain {
+  /// The global id of each local cell (the whole mesh's index of it), or
+  /// empty: firstCellId + the local index (a contiguous block of cells).
+  std::span<const std::int64_t> cellIds;
+  std::int64_t firstCellId = 0;
+  /// The whole mesh's bounding box (of every point of every process): it
+  /// places the float origin as the whole mesh's Scene places its own, and
+  /// depth enhancement spans it. It must contain this part's points.
+  Bounds bounds;
+};
 
 namespace detail {
 class DeviceSceneBuilder;
@@ -48,6 +67,14 @@ class Scene {
   /// 2^31 - 1 points or cells (the kernels index points with int32, which
   /// keeps a tet at 16 bytes).
   Scene(const TetMeshView& mesh, std::string_view fieldName,
+        SceneArrays arrays = SceneArrays::Copy);
+
+  /// One process's part of a larger mesh (see Subdomain and the top of this
+  /// file). Throws as the constructor above, and InvalidArgumentError when
+  /// cellIds has another length than the cells, a negative id, or the
+  /// bounds do not contain the points. A part may have no volume (all
+  /// degenerate cells) where the whole mesh has some.
+  Scene(const TetMeshView& mesh, std::string_view fieldName, const Subdomain& subdomain,
         SceneArrays arrays = SceneArrays::Copy);
 
   /// A mesh without a field, to which Scene(scene, field) adds fields (the
@@ -75,8 +102,20 @@ class Scene {
   /// renderers move the camera by the same amount. Such a mesh is always
   /// converted (bytesConverted counts it).
   const Vec3& origin() const { return mesh_->origin; }
-  /// Sum of |V| over non-degenerate cells (V_grid of the seed's Eq. 1).
+  /// Sum of |V| over non-degenerate cells (V_grid of the seed's Eq. 1),
+  /// rounded once from the exact sum, so that it does not depend on the
+  /// order of the cells (a device scene's is summed on the GPU in double).
   double totalVolume() const { return mesh_->totalVolume; }
+  /// The exact sum totalVolume() is rounded from: what processes add up to
+  /// the whole mesh's V_grid (host scenes; empty for a device scene).
+  const ExactSum& volumeSum() const { return mesh_->volumeSum; }
+  /// The whole mesh's bounds: bounds(), or a subdomain's Subdomain::bounds.
+  /// Depth enhancement spans them.
+  const Bounds& domainBounds() const { return mesh_->domainBounds; }
+  /// Global cell ids (Subdomain): per cell, or empty when they are
+  /// firstCellId() + the local index (0 + index for a whole mesh).
+  std::span<const std::int64_t> cellIds() const { return mesh_->cellIds; }
+  std::int64_t firstCellId() const { return mesh_->firstCellId; }
   /// A number unique to this Scene object, so backends can cache uploads.
   std::uint64_t id() const { return id_; }
   /// Shared by a Scene and its field updates: backends keep mesh data per meshId.
@@ -117,8 +156,11 @@ class Scene {
     std::vector<std::int32_t> ownTets;
     std::vector<double> cellVolume;
     double totalVolume = 0.0;
+    ExactSum volumeSum;
     MeshCheck check;
-    Bounds bounds;
+    Bounds bounds, domainBounds;
+    std::vector<std::int64_t> cellIds;
+    std::int64_t firstCellId = 0;
     Vec3 origin{0.0, 0.0, 0.0};
     std::uint64_t id = 0;
   };
@@ -131,8 +173,10 @@ class Scene {
     float min = 0.0f, max = 0.0f;
   };
 
-  void takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays);
+  void takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneArrays arrays,
+                const Subdomain* subdomain = nullptr);
   void takeField(const FieldView& field, SceneArrays arrays);
+  static void takeSubdomain(const Subdomain& subdomain, std::int64_t cells, Mesh& built);
   // Both shared, so that copies of a Scene (and updates) keep borrowed and
   // owned arrays alike valid.
   std::shared_ptr<const Mesh> mesh_;

@@ -43,7 +43,18 @@ struct SceneView {
   std::int64_t cellCount;
   /// px, py, pz and scalar packed per point, or null (then they are read).
   const PackedPoint* packed = nullptr;
+  /// A part of a larger mesh (pbvr::Subdomain): each cell's global id, or
+  /// null for firstCellId + the local index. The random numbers are keyed by
+  /// the global id, so a part draws the whole mesh's particles for its cells.
+  const std::int64_t* cellIds = nullptr;
+  std::int64_t firstCellId = 0;
 };
+
+/// The global id of local cell `cell`, which keys its random numbers.
+PBVR_HD inline std::uint64_t globalCellId(const SceneView& scene, std::int64_t cell) {
+  return static_cast<std::uint64_t>(scene.cellIds != nullptr ? scene.cellIds[cell]
+                                                             : scene.firstCellId + cell);
+}
 
 /// A cell's corners, loaded once for all of its particles.
 struct CellData {

@@ -31,6 +31,7 @@ void CellBounds::update(const Scene& scene, const FramePlan& plan,
     const std::lock_guard<std::mutex> lock(sumMutex);
     sum.add(local);
   });
+  sum_ = sum;
   expectedCandidates_ = fixedTotal(sum.hi, sum.lo);
   cache.boundsMade(inputs);
 }

@@ -11,6 +11,7 @@
 
 #include "backend.hpp"
 #include "budget_inputs.hpp"
+#include "core/budget.hpp"
 #include "core/particle.hpp"
 #include "cpu/host_buffer.hpp"
 #include "pbvr/scene.hpp"
@@ -27,8 +28,11 @@ class CellBounds {
   /// The sum of the cells' expected candidates, exact (in 128-bit fixed
   /// point), so that it does not depend on the thread count.
   double expectedCandidates() const { return expectedCandidates_; }
+  /// The same sum in 128-bit fixed point (core/budget.hpp): a part of a mesh's share.
+  const Sum128& candidateSum() const { return sum_; }
 
  private:
+  Sum128 sum_;
   HostBuffer<double> bounds_;
   double expectedCandidates_ = 0.0;
 };

@@ -102,24 +102,43 @@ class CpuBackend final : public Backend {
   }
 
   void render(const Scene& scene, const FramePlan& plan, Frame& frame) override {
+    run(scene, plan, frame.stats, &frame.image, nullptr);
+  }
+
+  void renderKeys(const Scene& scene, const FramePlan& plan, KeyFrame& keys) override {
+    run(scene, plan, keys.stats, nullptr, &keys);
+  }
+
+  /// The bounds stay for the frame that follows (budget_inputs.hpp).
+  Sum128 expectedCandidateSum(const Scene& scene, const FramePlan& plan) override {
     const int threads = resolveThreadCount(plan.threads);
-    frame.stats.device = std::to_string(threads) + " CPU threads";
-    StageTimer timer(frame.stats, plan.stageTimes);
+    const TfView tf = plan.tfView(plan.tfTable->data());
+    if (plan.classification == kPre) classifyVertices(scene, tf, threads);
+    const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
+                                      plan.density};
+    bounds_.update(scene, plan, particleFrame, vertexColor_.data(), threads,
+                   BoundInputs::of(scene, plan), cache_);
+    return bounds_.candidateSum();
+  }
+
+ private:
+  /// A frame into `image` (render) or, with `keysOut`, its keys (renderKeys).
+  void run(const Scene& scene, const FramePlan& plan, FrameStats& stats, Image* image,
+           KeyFrame* keysOut) {
+    const int threads = resolveThreadCount(plan.threads);
+    stats.device = std::to_string(threads) + " CPU threads";
+    StageTimer timer(stats, plan.stageTimes);
     const std::int64_t cells = scene.cellCount();
     const TfView tf = plan.tfView(plan.tfTable->data());
 
     if (plan.classification == kPre) {
-      vertexColor_.resize(scene.scalar().size());
-      parallelFor(threads, scene.pointCount(), 16384, [&](std::int64_t begin, std::int64_t end) {
-        for (std::int64_t p = begin; p < end; ++p)
-          vertexColor_[p] = classifyVertex(tf, scene.scalar()[p]);
-      });
+      classifyVertices(scene, tf, threads);
       timer.lap("classify");
     }
 
     const ParticleFrame particleFrame{plan.seed, tf, plan.projection, plan.classification,
                                       plan.density};
-    budget(scene, plan, particleFrame, threads, frame.stats);
+    budget(scene, plan, particleFrame, threads, stats);
     timer.lap("budget");
 
     const std::uint64_t candidates = firstCandidate_[static_cast<std::uint64_t>(cells)];
@@ -129,15 +148,18 @@ class CpuBackend final : public Backend {
         std::max(workerCount(threads, static_cast<std::int64_t>(perPass), kGenerateGrain), 1);
     const TileLayout layout =
         planTiles(plan.projection.widthSub, plan.projection.heightSub, plan.level, writers);
-    reserveBuffers(layout, writers, threads, passes, perPass, frame.image);
+    reserveBuffers(layout, writers, threads, passes, perPass,
+                   image != nullptr ? image->pixels.size() : 0, keysOut == nullptr);
 
-    const SceneView view{scene.px().data(),   scene.py().data(),     scene.pz().data(),
-                         scene.tets().data(), scene.scalar().data(), vertexColor_.data(),
-                         bounds_.bounds(),    scene.cellCount()};
+    SceneView view{scene.px().data(),   scene.py().data(),     scene.pz().data(),
+                   scene.tets().data(), scene.scalar().data(), vertexColor_.data(),
+                   bounds_.bounds(),    scene.cellCount()};
+    view.cellIds = scene.cellIds().empty() ? nullptr : scene.cellIds().data();
+    view.firstCellId = scene.firstCellId();
     SuperimposeView superimpose = plan.superimpose;
     superimpose.tf = tf;
-    std::vector<Rgba>& target = plan.gaussian ? unfiltered_ : frame.image.pixels;
-    resizeRewritten(target, frame.image.pixels.size());
+    std::vector<Rgba>& target = plan.gaussian || image == nullptr ? unfiltered_ : image->pixels;
+    if (image != nullptr) resizeRewritten(target, image->pixels.size());
     std::atomic<std::uint64_t> emitted{0}, projected{0}, culled{0};
     for (std::uint64_t pass = 0; pass < passes; ++pass) {
       const std::uint64_t begin = pass * perPass;
@@ -155,27 +177,36 @@ class CpuBackend final : public Backend {
           });
       bins_.seal();
       timer.lap("generate");
-      resolve(plan, layout, superimpose, threads, pass == 0, pass + 1 == passes, target);
+      if (keysOut != nullptr)
+        resolveKeys(layout, threads, pass == 0, pass + 1 == passes, *keysOut);
+      else
+        resolve(plan, layout, superimpose, threads, pass == 0, pass + 1 == passes, target);
       timer.lap("resolve");
     }
-    frame.stats.particlesGenerated = candidates;
-    frame.stats.particlesEmitted = emitted;
-    frame.stats.particlesProjected = projected;
-    frame.stats.particlesCulled = culled;
+    stats.particlesGenerated = candidates;
+    stats.particlesEmitted = emitted;
+    stats.particlesProjected = projected;
+    stats.particlesCulled = culled;
 
-    if (plan.gaussian) {
-      Image& image = frame.image;
+    if (plan.gaussian && image != nullptr) {
       parallelFor(threads, plan.height, 8, [&](std::int64_t begin, std::int64_t end) {
         for (std::int64_t y = begin; y < end; ++y)
           for (int x = 0; x < plan.width; ++x)
-            image.pixels[static_cast<std::size_t>(y) * plan.width + x] =
+            image->pixels[static_cast<std::size_t>(y) * plan.width + x] =
                 gaussianPixel(unfiltered_.data(), plan.width, plan.height, x, static_cast<int>(y));
       });
       timer.lap("gaussian");
     }
   }
 
- private:
+  void classifyVertices(const Scene& scene, const TfView& tf, int threads) {
+    vertexColor_.resize(scene.scalar().size());
+    parallelFor(threads, scene.pointCount(), 16384, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t p = begin; p < end; ++p)
+        vertexColor_[p] = classifyVertex(tf, scene.scalar()[p]);
+    });
+  }
+
   struct Counters {
     std::uint64_t emitted = 0, projected = 0, culled = 0;
   };
@@ -238,11 +269,12 @@ class CpuBackend final : public Backend {
       if (batched != nullptr) {
         // Candidates of consecutive cells share batches.
         std::uint64_t k = g - first[c];
-        int slot = slots.add(cell, static_cast<std::uint64_t>(c), Classification);
+        const std::uint64_t id = globalCellId(view, c);
+        int slot = slots.add(cell, id, Classification);
         while (k < last) {
           if (lanes.count == kSimdLanes) {
             flush();
-            slot = slots.add(cell, static_cast<std::uint64_t>(c), Classification);
+            slot = slots.add(cell, id, Classification);
           }
           const std::uint64_t n = std::min<std::uint64_t>(
               last - k, static_cast<std::uint64_t>(kSimdLanes - lanes.count));
@@ -257,8 +289,7 @@ class CpuBackend final : public Backend {
         continue;
       }
       for (std::uint64_t k = g - first[c]; k < last; ++k) {
-        const ParticleResult p =
-            sampleParticle(cell, particleFrame, static_cast<std::uint64_t>(c), k);
+        const ParticleResult p = sampleParticle(cell, particleFrame, globalCellId(view, c), k);
         counters.emitted += p.emitted;
         if (!p.inView) continue;
         ++counters.projected;
@@ -316,13 +347,54 @@ class CpuBackend final : public Backend {
         });
   }
 
+  /// resolve for renderKeys: the tiles' minima straight into `out.keys`
+  /// (the full frame), and on the last pass the marks of out.touched.
+  void resolveKeys(const TileLayout& layout, int threads, bool firstPass, bool lastPass,
+                   KeyFrame& out) {
+    const bool onePass = firstPass && lastPass;
+    parallelFor(threads, static_cast<std::int64_t>(layout.tileCount), 1,
+                [&](std::int64_t begin, std::int64_t end) {
+                  for (std::int64_t tile = begin; tile < end; ++tile) {
+                    const std::uint64_t offset =
+                        static_cast<std::uint64_t>(tile) * layout.subpixelsPerTile;
+                    std::uint64_t* tileKeys = out.keys.data() + offset;
+                    const std::uint64_t count =
+                        std::min(layout.subpixelsPerTile, layout.subpixels - offset);
+                    if (firstPass) std::fill(tileKeys, tileKeys + count, kEmptyKey);
+                    if (onePass && bins_.tileEmpty(static_cast<std::uint64_t>(tile))) continue;
+                    bins_.reduceInto(static_cast<std::uint64_t>(tile), tileKeys);
+                    if (lastPass) markTouched(out, offset, count);
+                  }
+                });
+  }
+
+  /// Marks the KeyFrame tiles that keys [offset, offset + count) of the
+  /// full frame reach into. Bands of two workers may share a KeyFrame tile:
+  /// the marks are relaxed atomic stores of the same value.
+  static void markTouched(KeyFrame& out, std::uint64_t offset, std::uint64_t count) {
+    const auto rowLength = static_cast<std::uint64_t>(out.widthSub());
+    const std::uint64_t tile = KeyFrame::kTileSize;
+    for (std::uint64_t row = offset / rowLength; row < (offset + count) / rowLength; ++row) {
+      const std::uint64_t* keys = out.keys.data() + row * rowLength;
+      for (std::uint64_t x0 = 0; x0 < rowLength; x0 += tile) {
+        std::uint8_t& mark =
+            out.touched[(row / tile) * static_cast<std::uint64_t>(out.tilesX()) + x0 / tile];
+        if (std::atomic_ref<std::uint8_t>(mark).load(std::memory_order_relaxed) != 0) continue;
+        const std::uint64_t x1 = std::min(x0 + tile, rowLength);
+        if (std::any_of(keys + x0, keys + x1, [](std::uint64_t key) { return key != kEmptyKey; }))
+          std::atomic_ref<std::uint8_t>(mark).store(1, std::memory_order_relaxed);
+      }
+    }
+  }
+
   /// The subpixel keys (a scratch tile per resolving worker for a
   /// single-pass frame, else the full-frame buffer) and the tile bins, after
   /// checking that they fit the machine: with overcommit, an allocation far
   /// beyond physical memory can succeed and the process be killed while it is
   /// first written.
+  /// `ownKeys` false: the keys go to a KeyFrame, which holds them instead.
   void reserveBuffers(const TileLayout& layout, int writers, int threads, std::uint64_t passes,
-                      std::uint64_t perPass, const Image& image) {
+                      std::uint64_t perPass, std::uint64_t imagePixels, bool ownKeys) {
     const std::uint64_t scratchKeys =
         static_cast<std::uint64_t>(
             std::max(workerCount(threads, static_cast<std::int64_t>(layout.tileCount), 1), 1)) *
@@ -332,7 +404,8 @@ class CpuBackend final : public Backend {
     // pass split to be accepted.
     const std::uint64_t keyBytes = layout.subpixels * sizeof(std::uint64_t);
     const std::uint64_t binBytes = TileBins::bytesFor(layout, writers, perPass);
-    requireHostMemory(keyBytes, binBytes, image.pixels.size() * sizeof(Rgba));
+    requireHostMemory(keyBytes, binBytes, imagePixels * sizeof(Rgba));
+    if (!ownKeys) return;
     if (passes > 1)
       keys_.reserve(layout.subpixels, "the subpixel buffer");
     else
@@ -346,16 +419,19 @@ class CpuBackend final : public Backend {
     const BoundInputs inputs = BoundInputs::of(scene, plan);
     bounds_.update(scene, plan, particleFrame, vertexColor_.data(), threads, inputs, cache_);
     const double total = bounds_.expectedCandidates();
-    const double scale =
-        plan.density == kOpacityDensity ? budgetScale(total, plan.particleBudget) : 1.0;
+    // A part of a mesh scales by the whole mesh's total, as the whole mesh's frame does.
+    const double scale = plan.density == kOpacityDensity
+                             ? budgetScale(plan.capTotal(total), plan.particleBudget)
+                             : 1.0;
     stats.expectedCandidates = total;
     stats.densityScale = scale;
-    stats.budgetReused = cache_.countsValid(inputs, plan.seed, plan.particleBudget);
+    const DomainKey domain = DomainKey::of(plan);
+    stats.budgetReused = cache_.countsValid(inputs, plan.seed, plan.particleBudget, domain);
     if (stats.budgetReused) return;
 
     cache_.invalidateCounts();
     const std::int64_t cells = scene.cellCount();
-    if (!cache_.meansValid(inputs, plan.particleBudget)) {
+    if (!cache_.meansValid(inputs, plan.particleBudget, domain)) {
       cache_.invalidateMeans();
       means_.reserve(static_cast<std::uint64_t>(cells), "the per-cell means");
       const double* volume = scene.cellVolume().data();
@@ -365,12 +441,16 @@ class CpuBackend final : public Backend {
           means_[c] =
               cellPoissonMean(cellMean(volume[c], bound[c], plan.candidatesPerBoundVolume), scale);
       });
-      cache_.meansMade(plan.particleBudget);
+      cache_.meansMade(plan.particleBudget, domain);
     }
     counts_.reserve(static_cast<std::uint64_t>(cells), "the per-cell counts");
+    const std::int64_t* ids = scene.cellIds().empty() ? nullptr : scene.cellIds().data();
+    const std::int64_t firstId = scene.firstCellId();
     parallelFor(threads, cells, 4096, [&](std::int64_t begin, std::int64_t end) {
       for (std::int64_t c = begin; c < end; ++c)
-        counts_[c] = poissonCount(means_[c], plan.seed, static_cast<std::uint64_t>(c));
+        counts_[c] =
+            poissonCount(means_[c], plan.seed,
+                         static_cast<std::uint64_t>(ids != nullptr ? ids[c] : firstId + c));
     });
     // Where each cell's candidates start in the frame's sequence of them.
     firstCandidate_.reserve(static_cast<std::uint64_t>(cells) + 1, "the per-cell counts");

@@ -4,7 +4,9 @@
 
 #include <cstdint>
 
+#include "budget_inputs.hpp"
 #include "core/budget.hpp"
+#include "core/particle.hpp"
 #include "core/poisson.hpp"
 #include "cuda/device_frame.cuh"
 
@@ -41,14 +43,15 @@ struct HasMean {
 };
 
 /// The live cells' means (opacity-correct mode: scaled to the budget), with
-/// what their Poisson draws need that does not depend on the seed.
+/// what their Poisson draws need that does not depend on the seed. A part of
+/// a mesh (`domain.given`) scales by the whole mesh's sum instead of its own.
 __global__ void liveMeansKernel(DensityMode density, const std::int64_t* liveCells,
                                 const unsigned long long* liveCount, const double* volume,
                                 const double* bound, double candidatesPerBoundVolume,
-                                const unsigned long long* sum, std::uint64_t budget,
-                                PoissonMean* means) {
-  const double scale =
-      density == kOpacityDensity ? budgetScale(fixedTotal(sum[0], sum[1]), budget) : 1.0;
+                                const unsigned long long* sum, DomainKey domain,
+                                std::uint64_t budget, PoissonMean* means) {
+  const double total = domain.given ? fixedTotal(domain.hi, domain.lo) : fixedTotal(sum[0], sum[1]);
+  const double scale = density == kOpacityDensity ? budgetScale(total, budget) : 1.0;
   const auto lives = static_cast<std::int64_t>(*liveCount);
   for (std::int64_t k = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x; k < lives;
        k += static_cast<std::int64_t>(gridDim.x) * blockDim.x) {
@@ -64,9 +67,10 @@ __global__ void liveMeansKernel(DensityMode density, const std::int64_t* liveCel
 /// depends only on (seed, cell, index), and the nearest particle wins a
 /// subpixel in any order of the atomics.
 __global__ void drawCountsKernel(const PoissonMean* means, const std::int64_t* liveCells,
-                                 std::uint64_t seed, SlotCounter counter, std::int64_t slotCapacity,
-                                 std::int64_t* slotCells, std::uint64_t* offsets,
-                                 const unsigned long long* liveCount, unsigned long long* counts) {
+                                 SceneView scene, std::uint64_t seed, SlotCounter counter,
+                                 std::int64_t slotCapacity, std::int64_t* slotCells,
+                                 std::uint64_t* offsets, const unsigned long long* liveCount,
+                                 unsigned long long* counts) {
   const auto lives = static_cast<std::int64_t>(*liveCount);
   const int lane = threadIdx.x & 31;
   // Every lane takes every step, as the shuffles need (blockDim.x is a
@@ -78,7 +82,7 @@ __global__ void drawCountsKernel(const PoissonMean* means, const std::int64_t* l
     std::uint64_t count = 0;
     if (k < lives) {
       cell = liveCells[k];
-      count = poissonCount(means[k], seed, static_cast<std::uint64_t>(cell));
+      count = poissonCount(means[k], seed, globalCellId(scene, cell));
     }
     const unsigned drew = __ballot_sync(0xffffffffu, count > 0);
     if (drew == 0) continue;

@@ -132,6 +132,10 @@ class CudaBackend final : public Backend {
     const TileMarks marks = tileMarks(plan);
     generate(view, particleFrame, plan, p.counter, marks);
     stages.end("generate");
+    if (keysTarget_ != nullptr) {
+      downloadKeys(plan, *keysTarget_);
+      stages.end("download_keys");
+    }
     p.written = superimpose(plan, tf, marks);
     stages.end("superimpose");
     if (plan.gaussian) {
@@ -141,6 +145,25 @@ class CudaBackend final : public Backend {
     stages.end("download", download(plan));
     stages.finish();
     PBVR_CUDA_CHECK(cudaEventRecord(done_.get(), stream()));
+  }
+
+  /// A frame whose keys, and its tiles' marks, are copied to `keys` after
+  /// generation; superimpose still runs, since it hands the totals to the
+  /// host and empties the keys for the next frame.
+  void renderKeys(const Scene& scene, const FramePlan& plan, KeyFrame& keys) override {
+    FramePlan keysPlan = plan;
+    keysPlan.imageOnHost = false;
+    Frame frame;
+    keysTarget_ = &keys;
+    try {
+      begin(scene, keysPlan, frame, {});
+      complete(frame);
+    } catch (...) {
+      keysTarget_ = nullptr;
+      throw;
+    }
+    keysTarget_ = nullptr;
+    keys.stats = std::move(frame.stats);
   }
 
   bool ready() override {
@@ -302,10 +325,13 @@ class CudaBackend final : public Backend {
       copyToDevice(pz_, scene.pz());
       copyToDevice(tets_, scene.tets());
       copyToDevice(volume_, std::span<const double>(scene.cellVolume()));
+      if (!scene.cellIds().empty()) copyToDevice(cellIds_, scene.cellIds());
       uploadedMesh_ = scene.meshId();
     }
     copyToDevice(scalar_, scene.scalar());
     in_ = {px_.data(), py_.data(), pz_.data(), tets_.data(), scalar_.data(), volume_.data()};
+    in_.cellIds = scene.cellIds().empty() ? nullptr : cellIds_.data();
+    in_.firstCellId = scene.firstCellId();
     packKernel<<<blocksFor(points), kBlock, 0, stream()>>>(in_.px, in_.py, in_.pz, in_.scalar,
                                                            points, packed_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -347,17 +373,20 @@ class CudaBackend final : public Backend {
   }
 
   SceneView sceneView(std::int64_t cells) const {
-    const SceneView view{
+    SceneView view{
         in_.px, in_.py,        in_.pz, in_.tets, in_.scalar, vertexColor_.data(), cellBound_.data(),
         cells,  packed_.data()};
+    view.cellIds = in_.cellIds;
+    view.firstCellId = in_.firstCellId;
     return view;
   }
 
   BudgetHeld heldBudget(const BoundInputs& inputs, const FramePlan& plan) const {
     BudgetHeld held;
     held.bounds = cache_.boundsValid(inputs);
-    held.means = cache_.meansValid(inputs, plan.particleBudget);
-    held.counts = held.means && cache_.countsValid(inputs, plan.seed, plan.particleBudget);
+    const DomainKey domain = DomainKey::of(plan);
+    held.means = cache_.meansValid(inputs, plan.particleBudget, domain);
+    held.counts = held.means && cache_.countsValid(inputs, plan.seed, plan.particleBudget, domain);
     return held;
   }
 
@@ -411,8 +440,8 @@ class CudaBackend final : public Backend {
         HasMean{in_.volume, cellBound_.data(), plan.candidatesPerBoundVolume}, stream()));
     liveMeansKernel<<<blocksFor(cells), kBlock, 0, stream()>>>(
         plan.density, liveCells_.data(), totals_.data() + kLiveCount, in_.volume, cellBound_.data(),
-        plan.candidatesPerBoundVolume, totals_.data() + kBoundSum, plan.particleBudget,
-        liveMeans_.data());
+        plan.candidatesPerBoundVolume, totals_.data() + kBoundSum, DomainKey::of(plan),
+        plan.particleBudget, liveMeans_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
   }
 
@@ -423,7 +452,7 @@ class CudaBackend final : public Backend {
     // many cells are live: that frame's grid is sized for all.
     const std::int64_t countItems = meansHeld ? hostLiveCount_ : cells;
     drawCountsKernel<<<blocksFor(countItems), kBlock, 0, stream()>>>(
-        liveMeans_.data(), liveCells_.data(), plan.seed, counter,
+        liveMeans_.data(), liveCells_.data(), sceneView(cells), plan.seed, counter,
         static_cast<std::int64_t>(std::min(slotCells_.capacity(), offsets_.capacity() - 1)),
         slotCells_.data(), offsets_.data(), totals_.data() + kLiveCount, countWordsInUse());
     PBVR_CUDA_CHECK(cudaGetLastError());
@@ -463,6 +492,22 @@ class CudaBackend final : public Backend {
         view, particleFrame, counter, slotCells_.data(), offsets_.data(), keys_.data(), marks,
         countWordsInUse(), totals_.data());
     PBVR_CUDA_CHECK(cudaGetLastError());
+  }
+
+  /// The keys and the tiles' stamps into host memory (pageable: the copies
+  /// return once done), then the stamps into KeyFrame::touched. The stamp
+  /// tiles are KeyFrame's (32 x 32 subpixels).
+  void downloadKeys(const FramePlan& plan, KeyFrame& out) {
+    static_assert(KeyFrame::kTileSize == 1 << kTileShift);
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(out.keys.data(), keys_.data(),
+                                    plan.subpixelCount() * sizeof(std::uint64_t),
+                                    cudaMemcpyDeviceToHost, stream()));
+    std::vector<std::uint32_t> stamps(tileCount(plan));
+    PBVR_CUDA_CHECK(cudaMemcpyAsync(stamps.data(), tileStamps_.data(),
+                                    stamps.size() * sizeof(std::uint32_t), cudaMemcpyDeviceToHost,
+                                    stream()));
+    PBVR_CUDA_CHECK(cudaStreamSynchronize(stream()));
+    for (std::size_t t = 0; t < stamps.size(); ++t) out.touched[t] = stamps[t] == tileStamp_;
   }
 
   /// The keys into the image (unfiltered, with the Gaussian), and the totals
@@ -511,7 +556,7 @@ class CudaBackend final : public Backend {
     countersEmptied_ = true;
     if (!held.bounds) cache_.boundsMade(inputs);
     if (!held.means) {
-      cache_.meansMade(plan.particleBudget);
+      cache_.meansMade(plan.particleBudget, DomainKey::of(plan));
       hostLiveCount_ = static_cast<std::int64_t>(hostTotals_.host()[kLiveCount]);
     }
     if (hostTotals_.host()[countWords(countPair_) + kCountsOverflowed] != 0)  // counts not kept
@@ -609,6 +654,7 @@ class CudaBackend final : public Backend {
   };
   std::optional<Pending> pending_;
   Frame* pendingFrame_ = nullptr;
+  KeyFrame* keysTarget_ = nullptr;   // renderKeys' frame, while it runs
   CudaEvent done_;                   // recorded after the frame's last stage
   std::uint64_t uploadedMesh_ = 0;   // the meshId whose arrays px_ .. volume_ hold
   std::uint64_t bytesUploaded_ = 0;  // by the frame in progress
@@ -619,8 +665,11 @@ class CudaBackend final : public Backend {
     const std::int32_t* tets = nullptr;
     const float* scalar = nullptr;
     const double* volume = nullptr;
+    const std::int64_t* cellIds = nullptr;  // SceneView::cellIds
+    std::int64_t firstCellId = 0;
   } in_;
   DeviceBuffer<std::int32_t> tets_;
+  DeviceBuffer<std::int64_t> cellIds_;  // a subdomain's global cell ids
   DeviceBuffer<double> volume_, cellBound_;
   DeviceBuffer<Rgba> tf_, vertexColor_, image_, unfiltered_;
   DeviceBuffer<std::uint64_t> keys_;

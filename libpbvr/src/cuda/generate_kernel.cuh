@@ -172,6 +172,7 @@ __global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
       std::int64_t cell = slotCells[slot];
       std::uint64_t cellStart = offsetOf(slot), cellEnd = offsetOf(slot + 1);
       CellData data = loadCell(scene, cell, Classification);
+      std::uint64_t id = globalCellId(scene, cell);  // keys the random numbers
       bool skip = cellCulled(data, frame);
       while (g < end) {
         if (g >= cellEnd) {  // on to the next cell
@@ -180,6 +181,7 @@ __global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
           cellEnd = offsetOf(slot + 1);
           cell = slotCells[slot];
           data = loadCell(scene, cell, Classification);
+          id = globalCellId(scene, cell);
           skip = cellCulled(data, frame);
         }
         if (skip) {
@@ -188,8 +190,7 @@ __global__ void __launch_bounds__(kGenerateBlock, kGenerateBlocksPerSm)
           g = stop;
           continue;
         }
-        const ParticleResult p =
-            sampleParticle(data, frame, static_cast<std::uint64_t>(cell), g - cellStart);
+        const ParticleResult p = sampleParticle(data, frame, id, g - cellStart);
         emitted += p.emitted;
         if (p.inView) {
           ++projected;
