@@ -1,0 +1,16 @@
+# pbvr_mpi: compositing over MPI ranks. The core library (pbvr) never links
+# MPI; this library adds it (docs/architecture.md, decision 13).
+add_library(pbvr_mpi STATIC
+  dense_compositor.cpp
+  display_layout.cpp
+  distributed_renderer.cpp
+  domain_reduction.cpp
+  mpi_call.cpp
+  sparse_compositor.cpp
+)
+add_library(pbvr::mpi ALIAS pbvr_mpi)
+target_include_directories(pbvr_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(pbvr_mpi PUBLIC cxx_std_20)
+target_compile_options(pbvr_mpi PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+target_link_libraries(pbvr_mpi PUBLIC pbvr MPI::MPI_CXX)

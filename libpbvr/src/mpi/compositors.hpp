@@ -1,0 +1,38 @@
+// pbvr: the two ways of taking the per-subpixel minimum of the ranks' keys.
+//
+// Both leave in `own` the minima over all ranks of the keys of rects[rank]
+// (row-major over it) and return the keys this rank sent to others.
+#pragma once
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "key_rects.hpp"
+#include "pbvr/keys.hpp"
+
+namespace pbvr::mpi::detail {
+
+/// Memory kept from frame to frame.
+struct CompositeBuffers {
+  std::vector<std::uint64_t> send, round;
+  std::vector<std::vector<std::uint64_t>> outgoing, incoming;
+};
+
+/// MPI_Reduce_scatter_block(MPI_MIN, MPI_UINT64_T) over every rank's rect,
+/// each packed into a block of the largest rect's size (padded with empty
+/// keys), in rounds of at most `chunk` keys a block. The rects must not
+/// overlap.
+std::uint64_t compositeDense(MPI_Comm comm, int rank, const KeyFrame& keys,
+                             const std::vector<SubpixelRect>& rects, std::uint64_t chunk,
+                             CompositeBuffers& buffers, std::vector<std::uint64_t>& own);
+
+/// Direct send: the keys of each touched tile, clipped to each rank's rect,
+/// go to that rank (after one MPI_Alltoall of the lengths), in messages of
+/// at most `chunk` words; the owner takes the minima. Rects may overlap.
+std::uint64_t compositeSparse(MPI_Comm comm, int rank, const KeyFrame& keys,
+                              const std::vector<SubpixelRect>& rects, std::uint64_t chunk,
+                              CompositeBuffers& buffers, std::vector<std::uint64_t>& own);
+
+}  // namespace pbvr::mpi::detail

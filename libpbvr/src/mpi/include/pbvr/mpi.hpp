@@ -1,0 +1,156 @@
+// pbvr: rendering one mesh over MPI ranks (libpbvr/src/mpi, PBVR_WITH_MPI).
+//
+// Each rank holds a part of the mesh as a subdomain Scene (pbvr::Subdomain:
+// global cell ids, the whole mesh's bounds) and renders its subpixel keys
+// (Renderer::renderKeys) with the whole mesh's V_grid and, in opacity-correct
+// mode, the whole mesh's expected candidates, both reduced exactly here, so
+// its cells draw exactly the particles the single-process frame draws for
+// them. Compositing takes the minimum of the keys per subpixel over ranks
+// (docs/architecture.md, decision 4) and each rank superimposes the pixels it
+// owns (DisplayLayout: rows of the image, or the tiles of a display wall):
+// the composited image is bit-identical to the single-process image of the
+// whole mesh for any number of ranks and any partition. docs/mpi.md.
+//
+// Every member function is collective over the renderer's communicator:
+// every rank calls it, in the same order, with the same settings, camera, TF
+// and layout (their own scenes). An error on one rank after the local frame
+// (out of memory, say) is reported on every rank, so that none waits in a
+// collective for it.
+#pragma once
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pbvr/camera.hpp"
+#include "pbvr/error.hpp"
+#include "pbvr/image.hpp"
+#include "pbvr/keys.hpp"
+#include "pbvr/mesh.hpp"
+#include "pbvr/render_settings.hpp"
+#include "pbvr/renderer.hpp"
+#include "pbvr/scene.hpp"
+#include "pbvr/transfer_function.hpp"
+
+namespace pbvr::mpi {
+
+namespace detail {
+struct CompositeBuffers;
+}
+
+/// A failed MPI call (its error string), or a frame that failed on another rank.
+class MpiError : public Error {
+ public:
+  using Error::Error;
+};
+
+enum class Compositing {
+  /// Dense when most tiles hold keys on some rank, sparse otherwise, the same
+  /// choice on every rank (from one reduction); sparse with a Gaussian.
+  Auto,
+  /// MPI_Reduce_scatter_block with MPI_MIN over every key of the frame:
+  /// each rank receives the minima of its own pixels. Needs disjoint regions
+  /// and no Gaussian (whose margin overlaps the neighbours').
+  Dense,
+  /// Each rank sends only the keys of the 32x32-subpixel tiles it touched
+  /// (KeyFrame::touched), clipped to each owner's region, straight to that
+  /// owner (direct send); the owner takes the minima.
+  Sparse,
+};
+const char* compositingName(Compositing compositing);
+/// "auto", "dense", "sparse"; InvalidArgumentError otherwise.
+Compositing parseCompositing(const std::string& name);
+
+/// Which pixels each rank superimposes: regions[r] for rank r (width 0: none).
+struct DisplayLayout {
+  int width = 0, height = 0;  // the image
+  std::vector<PixelRect> regions;
+
+  /// Rank r owns rows [r * height / ranks, (r + 1) * height / ranks).
+  static DisplayLayout rowBands(int width, int height, int ranks);
+  /// A display wall of columns x rows tiles, tile (i, j) (column i, row j
+  /// from the top) owned by rank j * columns + i; ranks beyond own none.
+  /// InvalidArgumentError when there are more tiles than ranks or than pixels.
+  static DisplayLayout wallTiles(int width, int height, int columns, int rows, int ranks);
+  /// InvalidArgumentError unless there is a region per rank, each inside the
+  /// image, and they do not overlap.
+  void validate(int ranks) const;
+};
+
+struct CompositeStats {
+  Compositing used = Compositing::Dense;
+  double keysMs = 0.0;         // the local frame (Renderer::renderKeys)
+  double reduceMs = 0.0;       // the whole mesh's totals, and the error/strategy agreement
+  double compositeMs = 0.0;    // the exchange of keys and their minima
+  double superimposeMs = 0.0;  // the own region's pixels
+  std::uint64_t keysSent = 0;  // keys (and tile headers) this rank sent to others
+  std::uint64_t tilesTouched = 0;
+  FrameStats frame;  // the local frame's statistics
+};
+
+/// The whole mesh's bounds from each rank's (empty ranks pass an inverted box).
+Bounds reduceBounds(MPI_Comm comm, const Bounds& local);
+/// The bounds of a view's points.
+Bounds pointBounds(const PointsView& points);
+
+class DistributedRenderer {
+ public:
+  /// Works on a duplicate of `comm` (its messages never meet the caller's);
+  /// collective. `kind`: each rank's backend (pbvr::Renderer).
+  explicit DistributedRenderer(MPI_Comm comm, BackendKind kind = BackendKind::Auto);
+  ~DistributedRenderer();
+  DistributedRenderer(const DistributedRenderer&) = delete;
+  DistributedRenderer& operator=(const DistributedRenderer&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+  /// One frame: the own region's pixels (layout.regions[rank()]; empty
+  /// when it owns none), bit-identical to that crop of the single-process
+  /// image. `scene`: this rank's part (a Subdomain scene, or the whole mesh on
+  /// one rank).
+  const Image& render(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                      const RenderSettings& settings, const DisplayLayout& layout,
+                      Compositing compositing = Compositing::Auto);
+
+  /// `frames` frames with seeds settings.seed + k, each composited as keys
+  /// and superimposed, averaged per pixel in double: the crop of what
+  /// ProgressiveRenderer's mean is after `frames` renderNext calls.
+  const Image& renderProgressive(const Scene& scene, const TransferFunction& tf,
+                                 const Camera& camera, const RenderSettings& settings,
+                                 const DisplayLayout& layout, int frames,
+                                 Compositing compositing = Compositing::Auto);
+
+  /// The regions' images (each rank's `own`) assembled into the whole image
+  /// on `root` (other ranks get an empty image).
+  Image gather(const Image& own, const DisplayLayout& layout, int root = 0);
+
+  /// The last frame's (renderProgressive: summed over its frames).
+  const CompositeStats& lastStats() const { return stats_; }
+  MPI_Comm communicator() const { return comm_; }
+  Renderer& renderer() { return renderer_; }
+  /// At most this many elements per MPI call (default 2^30, far below int's
+  /// limit); tests lower it to split messages as a 2^31-key frame would be.
+  void setMaxMessageElements(std::uint64_t elements);
+
+ private:
+  void frame(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+             const RenderSettings& settings, const DisplayLayout& layout, Compositing compositing,
+             CompositeStats& stats);
+
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int rank_ = 0, size_ = 1;
+  Renderer renderer_;
+  KeyFrame keys_;
+  std::unique_ptr<detail::CompositeBuffers> buffers_;
+  std::vector<std::uint64_t> ownKeys_;  // the own region's (with margin) composited keys
+  std::uint64_t chunk_;
+  Image image_, marginImage_;
+  std::vector<double> sum_;  // renderProgressive's running sums
+  CompositeStats stats_;
+};
+
+}  // namespace pbvr::mpi
