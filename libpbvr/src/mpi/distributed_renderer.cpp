@@ -124,14 +124,16 @@ void DistributedRenderer::frame(const Scene& scene, const TransferFunction& tf,
   stats.tilesTouched += static_cast<std::uint64_t>(touched);
   const std::int64_t mostTouched = agree(comm_, failure, touched);
   stats.reduceMs += msSince(start);
-  // Sparse sends at most what dense does, but pays per tile (headers,
-  // clipping, point-to-point messages): dense once most tiles are touched
-  // somewhere (docs/mpi.md has the measurements).
+  // Sparse sends at most what dense does but pays per tile (headers,
+  // clipping, a message per pair of ranks); measured, it beat dense with up
+  // to 57% of the tiles touched on a rank (docs/mpi.md), so dense only when
+  // some rank touched nearly all of them.
   Compositing used = compositing;
   if (used == Compositing::Auto)
-    used = settings.gaussian || 2 * mostTouched < static_cast<std::int64_t>(keys_.touched.size())
-               ? Compositing::Sparse
-               : Compositing::Dense;
+    used =
+        settings.gaussian || 10 * mostTouched < 9 * static_cast<std::int64_t>(keys_.touched.size())
+            ? Compositing::Sparse
+            : Compositing::Dense;
   stats.used = used;
 
   start = Clock::now();

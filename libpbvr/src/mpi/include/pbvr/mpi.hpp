@@ -48,8 +48,8 @@ class MpiError : public Error {
 };
 
 enum class Compositing {
-  /// Dense when most tiles hold keys on some rank, sparse otherwise, the same
-  /// choice on every rank (from one reduction); sparse with a Gaussian.
+  /// Dense when some rank touched 90% of the tiles or more, sparse otherwise,
+  /// the same choice on every rank (from one reduction); sparse with a Gaussian.
   Auto,
   /// MPI_Reduce_scatter_block with MPI_MIN over every key of the frame:
   /// each rank receives the minima of its own pixels. Needs disjoint regions
