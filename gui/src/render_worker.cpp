@@ -6,6 +6,9 @@
 #include <cmath>
 #include <utility>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include "pbvr/error.hpp"
 #include "pbvr/scene.hpp"
 #include "tf_design.hpp"
@@ -14,6 +17,7 @@ namespace pbvr::gui {
 namespace {
 
 constexpr int kHistogramBins = 128;
+constexpr int kRenderNice = 10;
 
 std::uint8_t toByte(float value) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f));
@@ -128,6 +132,10 @@ bool RenderWorker::wantsFrame() const {
 }
 
 void RenderWorker::run() {
+  // Below the UI thread: on a machine with few cores the window stays fluid
+  // while the renderer takes what is left. Linux gives each thread its own
+  // nice value, and the CPU backend's pool threads started from here inherit it.
+  setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kRenderNice);
   for (;;) {
     bool fieldChanged = false, viewChanged = false;
     {
