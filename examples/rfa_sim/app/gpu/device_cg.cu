@@ -14,8 +14,9 @@ int blocksFor(int n) {
   return std::max(1, std::min(kMaxBlocks, (n + kThreads - 1) / kThreads));
 }
 
-// Sums each block's two values in shared memory, in a fixed tree order.
-__device__ void blockSum(double first, double second, double* partials, int blocks) {
+// Sums the block's pairs (first, second) in shared memory, in a fixed tree
+// order; thread 0 gets the sums.
+__device__ void treeSum(double& first, double& second) {
   __shared__ double a[kThreads], b[kThreads];
   a[threadIdx.x] = first;
   b[threadIdx.x] = second;
@@ -27,9 +28,16 @@ __device__ void blockSum(double first, double second, double* partials, int bloc
     }
     __syncthreads();
   }
+  first = a[0];
+  second = b[0];
+}
+
+// Each block's two sums into partials[block] and partials[blocks + block].
+__device__ void blockSum(double first, double second, double* partials, int blocks) {
+  treeSum(first, second);
   if (threadIdx.x == 0) {
-    partials[blockIdx.x] = a[0];
-    partials[blocks + blockIdx.x] = b[0];
+    partials[blockIdx.x] = first;
+    partials[blocks + blockIdx.x] = second;
   }
 }
 
@@ -84,20 +92,10 @@ __global__ void finishKernel(const double* partials, int blocks, double* results
     first += partials[i];
     second += partials[blocks + i];
   }
-  __shared__ double a[kThreads], b[kThreads];
-  a[threadIdx.x] = first;
-  b[threadIdx.x] = second;
-  __syncthreads();
-  for (int half = kThreads / 2; half > 0; half /= 2) {
-    if (threadIdx.x < half) {
-      a[threadIdx.x] += a[threadIdx.x + half];
-      b[threadIdx.x] += b[threadIdx.x + half];
-    }
-    __syncthreads();
-  }
+  treeSum(first, second);
   if (threadIdx.x == 0) {
-    results[0] = a[0];
-    results[1] = b[0];
+    results[0] = first;
+    results[1] = second;
   }
 }
 
