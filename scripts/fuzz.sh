@@ -36,8 +36,12 @@ cmake --build build-fuzz -j2 --target "${targets[@]/#/fuzz_}" >/dev/null
 failed=()
 for target in "${targets[@]}" ${vtk_targets[@]+"${vtk_targets[@]}"}; do
   bin="build-fuzz/bin/fuzz_$target"
-  leaks=1
-  if [[ "$target" == vtk_* ]]; then bin="build-fuzz-vtk/bin/fuzz_$target" leaks=0; fi
+  leaks=1 may_return_null=0
+  # VTK's arrays take their sizes from the file and report a failed malloc as
+  # a read error: let malloc fail as it does outside ASan.
+  if [[ "$target" == vtk_* ]]; then
+    bin="build-fuzz-vtk/bin/fuzz_$target" leaks=0 may_return_null=1
+  fi
   corpus="build-fuzz/corpus/$target"
   crashes="build-fuzz/crashes/$target"
   mkdir -p "$corpus" "$crashes"
@@ -49,7 +53,7 @@ for target in "${targets[@]}" ${vtk_targets[@]+"${vtk_targets[@]}"}; do
     vtk_xml) find "$data" -name '*.vtu' -size -64k -exec cp {} "$corpus"/ \; ;;
   esac
   echo "fuzz.sh: $target for $seconds s"
-  if ! "$bin" "$corpus" -max_total_time="$seconds" -max_len=65536 \
+  if ! ASAN_OPTIONS="allocator_may_return_null=$may_return_null" "$bin" "$corpus" -max_total_time="$seconds" -max_len=65536 \
       -rss_limit_mb=2048 -detect_leaks="$leaks" -artifact_prefix="$crashes/" -print_final_stats=1 \
       >"build-fuzz/$target.log" 2>&1; then
     failed+=("$target")

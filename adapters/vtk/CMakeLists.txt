@@ -5,10 +5,12 @@ add_library(pbvr_vtk STATIC
   src/cell_split.cpp
   src/convert.cpp
   src/field_selector.cpp
+  src/legacy_cells.cpp
   src/netcdf_extent.cpp
   src/read_vtk_file.cpp
   src/vtk_messages.cpp
   src/write_vtu.cpp
+  src/xml_appended.cpp
 )
 add_library(pbvr::vtk ALIAS pbvr_vtk)
 target_include_directories(pbvr_vtk

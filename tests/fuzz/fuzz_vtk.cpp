@@ -10,7 +10,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const pbvr::TetMesh mesh = pbvr::vtk::readMesh(pbvr::fuzz::asFile(data, size, PBVR_FUZZ_SUFFIX));
+    const pbvr::TetMesh mesh =
+        pbvr::vtk::readMesh(pbvr::fuzz::asFile(data, size, PBVR_FUZZ_SUFFIX));
     if (mesh.cellCount() < 100000 && !mesh.fields.empty()) pbvr::Scene(mesh.view(), "");
   } catch (const pbvr::Error&) {
   }

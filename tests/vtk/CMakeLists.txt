@@ -4,14 +4,17 @@ add_executable(pbvr_vtk_tests
   test_cell_types.cpp
   test_data_files.cpp
   test_fields.cpp
+  test_legacy_cells.cpp
   test_vtk_io.cpp
   support/grids.cpp
   support/source_cells.cpp
   ../support/allocation_limit.cpp
   ../support/test_data.cpp
 )
-target_include_directories(pbvr_vtk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(pbvr_vtk_tests PRIVATE PBVR_TEST_DATA_DIR="${PBVR_TEST_DATA_DIR}")
+target_include_directories(pbvr_vtk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
+                                                   ${PROJECT_SOURCE_DIR}/adapters/vtk/src)
+target_compile_definitions(pbvr_vtk_tests PRIVATE PBVR_TEST_DATA_DIR="${PBVR_TEST_DATA_DIR}"
+                                                  PBVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(pbvr_vtk_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pbvr_vtk_tests PRIVATE pbvr_vtk VTK::FiltersVerdict VTK::CommonExecutionModel
                                              GTest::gtest GTest::gtest_main)

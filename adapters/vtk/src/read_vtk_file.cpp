@@ -18,10 +18,12 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include "allocation_failure.hpp"
+#include "legacy_cells.hpp"
 #include "netcdf_extent.hpp"
 #include "pbvr/error.hpp"
 #include "pbvr/vtk/io.hpp"
 #include "vtk_messages.hpp"
+#include "xml_appended.hpp"
 
 namespace pbvr::vtk {
 namespace {
@@ -87,6 +89,7 @@ vtkSmartPointer<vtkDataObject> readXml(const std::string& path, const Failure& f
   // The reader takes appended data by offset and never parses the end of the
   // file; a file cut within its closing tags would pass unnoticed.
   if (!endsWithClosingTag(path)) fail("truncated: it does not end with </VTKFile>");
+  if (const std::string problem = detail::checkXmlAppended(path); !problem.empty()) fail(problem);
   reader->SetFileName(path.c_str());
   reader->Update();
   fail.onVtkMessages("the XML reader failed", reader->GetErrorCode() != 0);
@@ -112,6 +115,7 @@ vtkSmartPointer<vtkDataObject> readLegacy(const std::string& path, const Failure
   reader->ReadAllTCoordsOn();
   reader->ReadAllColorScalarsOn();
   reader->ReadAllFieldsOn();
+  if (const std::string problem = detail::checkLegacyCells(path); !problem.empty()) fail(problem);
   reader->Update();
   // A legacy file cut short in its data gives only a warning ("Error reading
   // binary data!") and zeros or a shorter array: warnings fail here too.
