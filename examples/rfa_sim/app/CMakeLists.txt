@@ -4,6 +4,13 @@ add_library(rfa_app STATIC options.cpp cpu_run.cpp insitu_view.cpp vtu_writer.cp
 target_include_directories(rfa_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rfa_app PUBLIC rfa_sim pbvr pbvr_tool_support nlohmann_json::nlohmann_json)
 target_compile_options(rfa_app PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
+if(PBVR_WITH_GUI)
+  # pbvr-rfa --gui: pbvr-view's window (gui/ is added after this folder).
+  target_sources(rfa_app PRIVATE live_window.cpp)
+  target_link_libraries(rfa_app PUBLIC pbvr_gui)
+else()
+  target_sources(rfa_app PRIVATE live_window_absent.cpp)
+endif()
 if(PBVR_WITH_CUDA)
   # cuSPARSE is linked as a shared library (this toolkit ships no static
   # one); the GPU machine's toolkit provides it, found through the rpath.

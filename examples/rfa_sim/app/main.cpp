@@ -14,6 +14,7 @@
 #include "command_line.hpp"
 #include "history.hpp"
 #include "insitu_view.hpp"
+#include "live_window.hpp"
 #include "options.hpp"
 #include "pbvr/config.hpp"
 #include "rfa/arrhenius.hpp"
@@ -116,14 +117,12 @@ nlohmann::json summary(const Options& options, const Mesh& mesh, const Treatment
       {"image", {options.view.width, options.view.height}}};
 }
 
-int runTreatment(const Options& options) {
-  std::filesystem::create_directories(options.outDir);
-  const bool wantGpu =
-      options.path == SolverPath::Gpu || (options.path == SolverPath::Auto && gpuAvailable());
-  if (options.path == SolverPath::Gpu && !gpuAvailable())
-    throw std::runtime_error("--solver gpu: no GPU here (or a build without CUDA)");
+// The treatment on `mesh`, its frames and outputs; `observer` (the live
+// window) hears of every step when given.
+int runTreatment(const Options& options, const Mesh& mesh, bool wantGpu, double meshSeconds,
+                 StepObserver* observer) {
   Totals totals;
-  const Mesh mesh = loadMesh(options, wantGpu, totals.meshSeconds);
+  totals.meshSeconds = meshSeconds;
   const Tissue tissue = liverTissue();
   const SolverSettings solver;
   std::unique_ptr<TreatmentRun> run = wantGpu ? makeGpuRun(mesh, tissue, options.treatment, solver)
@@ -151,10 +150,12 @@ int runTreatment(const Options& options) {
   };
   try {
     for (int step = 1; step <= steps; ++step) {
+      if (observer) observer->beforeStep(step, run->time());
       const Clock::time_point stepStart = Clock::now();
       totals.cgIterations += run->step().iterations;
       totals.solverMs += msSince(stepStart);
       ++totals.steps;
+      if (observer) observer->afterStep(step, *run);
       if (step % options.every != 0 && step != steps) continue;
       const FrameReport frame = view.render(run->renderFields(), out, totals.frames++);
       totals.renderMs += frame.renderMs;
@@ -199,6 +200,20 @@ int runTreatment(const Options& options) {
   return 0;
 }
 
+int run(const Options& options) {
+  std::filesystem::create_directories(options.outDir);
+  const bool wantGpu =
+      options.path == SolverPath::Gpu || (options.path == SolverPath::Auto && gpuAvailable());
+  if (options.path == SolverPath::Gpu && !gpuAvailable())
+    throw std::runtime_error("--solver gpu: no GPU here (or a build without CUDA)");
+  double meshSeconds = 0.0;
+  const Mesh mesh = loadMesh(options, wantGpu, meshSeconds);
+  if (!options.gui) return runTreatment(options, mesh, wantGpu, meshSeconds, nullptr);
+  return runWithLiveWindow(mesh, options.view.fields.front(), [&](StepObserver& observer) {
+    return runTreatment(options, mesh, wantGpu, meshSeconds, &observer);
+  });
+}
+
 }  // namespace
 }  // namespace rfa::app
 
@@ -213,6 +228,6 @@ int main(int argc, char** argv) {
       std::cout << "pbvr-rfa " PBVR_VERSION "\n";
       return 0;
     }
-    return rfa::app::runTreatment(options);
+    return rfa::app::run(options);
   });
 }

@@ -5,6 +5,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_line.hpp"
+#include "live_window.hpp"
 
 namespace rfa::app {
 
@@ -36,6 +37,10 @@ const char* const kHelp =
     "  --gpu-budget SHARE   the renderer's share of the wall time, in (0, 1) (default: none)\n"
     "  --solver PATH        auto (default: the GPU when present), cpu or gpu;\n"
     "                       pbvr renders on the same device\n"
+    "  --gui                pbvr-view's window beside the run (the first of --fields), with\n"
+    "                       pause, resume, single step and the render interval on its panel;\n"
+    "                       the run goes on when it is closed, and pbvr-rfa exits once both\n"
+    "                       are done\n"
     "  --help, --version\n";
 
 Options parseOptions(int argc, const char* const* argv) {
@@ -101,11 +106,14 @@ Options parseOptions(int argc, const char* const* argv) {
       throwBadValue(option, v, "auto, cpu or gpu");
     }
   });
+  cli.flag("--gui", [&] { o.gui = true; });
   cli.parse(argc, argv);
   if (o.help || o.version) return o;
   if (o.outDir.empty()) throw UsageError("--out DIR is required (see --help)");
   if (!o.meshPath.empty() && o.tets)
     throw UsageError("--tets sizes a gmsh mesh; --mesh reads one: give one of them");
+  if (o.gui && !liveWindowAvailable())
+    throw UsageError("--gui: this pbvr-rfa was built without the GUI (PBVR_WITH_GUI)");
   if (o.treatment.timeStep > o.treatment.duration)
     throw UsageError("--time-step is longer than --duration");
   return o;

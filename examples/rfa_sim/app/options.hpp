@@ -21,6 +21,7 @@ struct Options {
   int every = 10;  // render every K steps (and the last)
   SolverPath path = SolverPath::Auto;
   ViewSettings view;
+  bool gui = false;  // pbvr-view's window beside the run
   bool help = false;
   bool version = false;
 };

@@ -29,3 +29,15 @@ set_tests_properties(rfa.cli.missing_out PROPERTIES
 add_test(NAME rfa.cli.failed_run
          COMMAND ${CMAKE_COMMAND} -DRFA=$<TARGET_FILE:pbvr-rfa> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/failed_run
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_failed_run.cmake)
+
+# pbvr-rfa --gui in a real window (Xvfb + xdotool, as gui/'s window test).
+if(PBVR_WITH_GUI)
+  find_program(XVFB_EXECUTABLE Xvfb)
+  find_program(XDOTOOL_EXECUTABLE xdotool)
+  if(XVFB_EXECUTABLE AND XDOTOOL_EXECUTABLE)
+    add_test(NAME rfa.gui.window
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gui_run.sh $<TARGET_FILE:pbvr-rfa>
+                     ${CMAKE_CURRENT_BINARY_DIR}/gui_run)
+    set_tests_properties(rfa.gui.window PROPERTIES LABELS gui TIMEOUT 120 RUN_SERIAL TRUE)
+  endif()
+endif()
