@@ -14,30 +14,14 @@ PANEL=380  # gui/src/panel.hpp kPanelWidth
 LOG=$WORK/log.jsonl
 rm -rf "$WORK" && mkdir -p "$WORK"
 
-display=""
-for n in $(seq 91 140); do
-  if [ ! -e /tmp/.X11-unix/X$n ] && [ ! -e /tmp/.X$n-lock ]; then display=:$n; break; fi
-done
-[ -n "$display" ] || { echo "no free X display number" >&2; exit 1; }
-Xvfb "$display" -screen 0 1280x800x24 -nolisten tcp >"$WORK/xvfb.log" 2>&1 &
-xvfb=$!
-viewer=""
-cleanup() {
-  [ -n "$viewer" ] && kill "$viewer" 2>/dev/null || true
-  kill "$xvfb" 2>/dev/null || true
-}
-trap cleanup EXIT
-export DISPLAY=$display LIBGL_ALWAYS_SOFTWARE=1
-for _ in $(seq 50); do xdotool getdisplaygeometry >/dev/null 2>&1 && break; sleep 0.1; done
+# shellcheck source=xvfb_session.sh
+source "$(dirname "$0")/xvfb_session.sh"
+xvfb_session 91 "$WORK/xvfb.log"
 
 "$VIEWER" "$MESH" --size 960x640 --subpixel 2 --log "$LOG" --screenshot-dir "$WORK" \
   >"$WORK/viewer.out" 2>"$WORK/viewer.err" &
-viewer=$!
-wid=""
-for _ in $(seq 100); do
-  wid=$(xdotool search --name "pbvr-view" 2>/dev/null | head -1) && [ -n "$wid" ] && break
-  sleep 0.1
-done
+viewer=$! app=$!
+wid=$(window_of pbvr-view)
 [ -n "$wid" ] || { echo "no viewer window" >&2; cat "$WORK/viewer.err" >&2; exit 1; }
 xdotool windowfocus --sync "$wid" 2>/dev/null || true
 key() { xdotool windowfocus "$wid" 2>/dev/null || true; xdotool key "$@"; }
@@ -93,7 +77,7 @@ key Escape
 status=0
 for _ in $(seq 100); do kill -0 "$viewer" 2>/dev/null || break; sleep 0.1; done
 wait "$viewer" || status=$?
-viewer=""
+viewer="" app=""
 cat "$WORK/viewer.out"
 [ "$status" -eq 0 ] || { echo "viewer exited with $status" >&2; cat "$WORK/viewer.err" >&2; exit 1; }
 grep -q "UI frames" "$WORK/viewer.out"
