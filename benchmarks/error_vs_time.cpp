@@ -49,6 +49,9 @@ struct Options {
   std::string cacheDir = "error-cache";
   std::string csv;
   bool referencesOnly = false;
+  /// The target-error loop's targets; --targets runs only that loop.
+  std::vector<double> targets{0.02, 0.01, 0.005};
+  bool targetsOnly = false;
 };
 
 constexpr std::string_view kUsage =
@@ -56,7 +59,7 @@ constexpr std::string_view kUsage =
     "  [--opacity A] [--unit-distance D] [--size WxH] [--azimuth DEG] [--elevation DEG]\n"
     "  [--backend cpu|cuda|auto] [--levels 1,2,4] [--particles 1000000,4000000]\n"
     "  [--max-frames N] [--reference-rays N] [--cache-dir DIR] [--csv FILE]\n"
-    "  [--references-only]\n"
+    "  [--references-only] [--targets E,E,...  (only the target-error loop)]\n"
     "Exit status: 0 success, 1 run-time error, 2 usage error.\n";
 
 /// A comma list of at least one value, each parsed by `parse`.
@@ -114,6 +117,14 @@ Options parse(int argc, char** argv, bool& help) {
   });
   commandLine.option("--particles", "N,N,...", [&](Value option, Value value) {
     o.budgets = parseList<std::uint64_t>(option, value, tools::parseCount);
+  });
+  commandLine.option("--targets", "E,E,...", [&](Value option, Value value) {
+    o.targets = parseList<double>(option, value, [](Value name, Value part) {
+      const double e = tools::parseDouble(name, part, "target errors in (0, 1)");
+      if (!(e > 0.0 && e < 1.0)) tools::throwBadValue(name, part, "target errors in (0, 1)");
+      return e;
+    });
+    o.targetsOnly = true;
   });
   commandLine.option("--max-frames", "N", [&](Value option, Value value) {
     o.maxFrames = tools::parseIntegerInRange(option, value, 1, 1000000);
@@ -195,6 +206,39 @@ class References {
   std::map<std::string, Image> images_;
 };
 
+// The loop a user gets (pbvr-render --target-error): frames until the
+// estimated RMSE is below each target, timed whole, and the true RMSE then.
+void targetLoop(const Options& o, const Scene& scene, const TransferFunction& tf,
+                const Camera& camera, const RenderSettings& base, const Image& truth) {
+  const std::string targetHeader =
+      "mesh,backend,device,mode,level,target,frames,total_ms,estimated_rmse,rmse,stopped_by";
+  // (stdout only: the CSV keeps one table for error_vs_time_report.py)
+  std::cout << targetHeader << '\n';
+  for (const double target : o.targets) {
+    RenderSettings settings = base;
+    settings.density = DensityModel::OpacityCorrect;
+    settings.subpixelLevel = o.levels.front();
+    settings.particleBudget = 1ull << 36;
+    ProgressiveRenderer run(o.backend);
+    run.renderNext(scene, tf, camera, settings);  // warm-up (uploads, allocations)
+    run.reset();
+    StopReason reason = StopReason::Frames;
+    const auto start = std::chrono::steady_clock::now();
+    const Image& average =
+        run.renderUntil(scene, tf, camera, settings,
+                        {.targetRmse = target, .maxFrames = o.maxFrames * 64}, &reason);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const FrameStats& stats = run.lastStats();
+    char row[512];
+    std::snprintf(row, sizeof row, "%s,%s,%s,opacity,%d,%g,%d,%.4f,%.6g,%.6g,%s", o.label.c_str(),
+                  stats.backend.c_str(), stats.device.c_str(), settings.subpixelLevel, target,
+                  run.frameCount(), ms, run.estimatedRmse(), compareImages(average, truth).rmse,
+                  stopReasonName(reason));
+    std::cout << row << std::endl;
+  }
+}
+
 void run(const Options& o) {
   // graded:N: the generated box of N^3 cubes whose volumes span 4 decades
   // (bench_render's rfa and dragon stand-ins are graded:21 and graded:46).
@@ -215,6 +259,10 @@ void run(const Options& o) {
 
   References references(o, scene, tf, camera, base);
   const Image& truth = references.opacity();
+  if (o.targetsOnly) {
+    targetLoop(o, scene, tf, camera, base, truth);
+    return;
+  }
   for (int level : o.levels)
     for (std::uint64_t budget : o.budgets) references.paper(budget, level);
   if (o.referencesOnly) return;
@@ -294,35 +342,7 @@ void run(const Options& o) {
   depth.depthEnhancement = true;
   sweepFrames(depth, "opacity+depth", 0, truth);
 
-  // The loop a user gets (pbvr-render --target-error): frames until the
-  // estimated RMSE is below each target, timed whole, and the true RMSE then.
-  const std::string targetHeader =
-      "mesh,backend,device,mode,level,target,frames,total_ms,estimated_rmse,rmse,stopped_by";
-  // (stdout only: the CSV keeps one table for error_vs_time_report.py)
-  std::cout << targetHeader << '\n';
-  for (const double target : {0.02, 0.01, 0.005}) {
-    RenderSettings settings = base;
-    settings.density = DensityModel::OpacityCorrect;
-    settings.subpixelLevel = o.levels.front();
-    settings.particleBudget = 1ull << 36;
-    ProgressiveRenderer run(o.backend);
-    run.renderNext(scene, tf, camera, settings);  // warm-up (uploads, allocations)
-    run.reset();
-    StopReason reason = StopReason::Frames;
-    const auto start = std::chrono::steady_clock::now();
-    const Image& average =
-        run.renderUntil(scene, tf, camera, settings,
-                        {.targetRmse = target, .maxFrames = o.maxFrames * 64}, &reason);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const FrameStats& stats = run.lastStats();
-    char row[512];
-    std::snprintf(row, sizeof row, "%s,%s,%s,opacity,%d,%g,%d,%.4f,%.6g,%.6g,%s", o.label.c_str(),
-                  stats.backend.c_str(), stats.device.c_str(), settings.subpixelLevel, target,
-                  run.frameCount(), ms, run.estimatedRmse(), compareImages(average, truth).rmse,
-                  stopReasonName(reason));
-    std::cout << row << std::endl;
-  }
+  targetLoop(o, scene, tf, camera, base, truth);
 }
 
 }  // namespace
