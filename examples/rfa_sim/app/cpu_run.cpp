@@ -11,15 +11,12 @@ namespace {
 
 class CpuRun : public TreatmentRun {
  public:
-  CpuRun(const Mesh& mesh, const Tissue& tissue, const Treatment& treatment,
-         const SolverSettings& settings)
+  CpuRun(const Mesh& mesh, const Tissue& tissue, const Treatment& treatment)
       : points_(pointsByAxis(mesh)),
         tets_(mesh.tets),
         simulation_(mesh, tissue, treatment, solver_),
         temperatureC_(mesh.points.size() / 3),
-        death_(mesh.points.size() / 3) {
-    (void)settings;  // rfa::Simulation solves to kHeatTolerance, the settings' default
-  }
+        death_(mesh.points.size() / 3) {}
 
   SolveReport step() override {
     simulation_.step();
@@ -69,9 +66,8 @@ std::vector<float> pointsByAxis(const Mesh& mesh) {
 }
 
 std::unique_ptr<TreatmentRun> makeCpuRun(const Mesh& mesh, const Tissue& tissue,
-                                         const Treatment& treatment,
-                                         const SolverSettings& settings) {
-  return std::make_unique<CpuRun>(mesh, tissue, treatment, settings);
+                                         const Treatment& treatment) {
+  return std::make_unique<CpuRun>(mesh, tissue, treatment);
 }
 
 }  // namespace rfa::app

@@ -7,8 +7,7 @@ bool gpuAvailable() {
   return false;
 }
 
-std::unique_ptr<TreatmentRun> makeGpuRun(const Mesh&, const Tissue&, const Treatment&,
-                                         const SolverSettings&) {
+std::unique_ptr<TreatmentRun> makeGpuRun(const Mesh&, const Tissue&, const Treatment&) {
   return nullptr;
 }
 

@@ -124,9 +124,8 @@ int runTreatment(const Options& options, const Mesh& mesh, bool wantGpu, double 
   Totals totals;
   totals.meshSeconds = meshSeconds;
   const Tissue tissue = liverTissue();
-  const SolverSettings solver;
-  std::unique_ptr<TreatmentRun> run = wantGpu ? makeGpuRun(mesh, tissue, options.treatment, solver)
-                                              : makeCpuRun(mesh, tissue, options.treatment, solver);
+  std::unique_ptr<TreatmentRun> run = wantGpu ? makeGpuRun(mesh, tissue, options.treatment)
+                                              : makeCpuRun(mesh, tissue, options.treatment);
   ViewSettings viewSettings = options.view;
   viewSettings.backend = wantGpu ? pbvr::BackendKind::Cuda : pbvr::BackendKind::Cpu;
   InSituView view(mesh, *run, viewSettings);

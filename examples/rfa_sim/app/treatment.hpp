@@ -13,10 +13,6 @@ namespace rfa::app {
 /// The mesh's coordinates as float32, one array an axis (x then y then z).
 std::vector<float> pointsByAxis(const Mesh& mesh);
 
-}  // namespace rfa::app
-
-namespace rfa::app {
-
 /// The rendered fields, float32 per point, where the solver keeps them: host
 /// memory on the CPU path, GPU memory on the GPU path (pbvr reads them in place).
 struct RenderFields {
@@ -47,19 +43,13 @@ class TreatmentRun {
   virtual std::string solverName() const = 0;
 };
 
-/// CG's stopping rule for the GPU path's heat solves: the CPU path's
-/// (rfa::Simulation's kHeatTolerance and kHeatMaxIterations).
-struct SolverSettings {
-  double tolerance = kHeatTolerance;  // relative residual
-  int maxIterations = kHeatMaxIterations;
-};
-
-/// The potential is solved at construction (on the path's own solver).
+/// The potential is solved at construction (on the path's own solver); both
+/// paths stop CG at the model's kHeatTolerance and kHeatMaxIterations.
 std::unique_ptr<TreatmentRun> makeCpuRun(const Mesh& mesh, const Tissue& tissue,
-                                         const Treatment& treatment, const SolverSettings& solver);
+                                         const Treatment& treatment);
 /// Null when this build has no CUDA or no GPU is present.
 std::unique_ptr<TreatmentRun> makeGpuRun(const Mesh& mesh, const Tissue& tissue,
-                                         const Treatment& treatment, const SolverSettings& solver);
+                                         const Treatment& treatment);
 /// True when makeGpuRun can run here.
 bool gpuAvailable();
 

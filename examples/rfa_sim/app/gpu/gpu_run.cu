@@ -34,18 +34,15 @@ class CudaEvent {
   cudaEvent_t event_ = nullptr;
 };
 
-Potential solveOnGpu(const Mesh& mesh, const Tissue& tissue, double voltage, cudaStream_t stream,
-                     const SolverSettings& settings) {
+Potential solveOnGpu(const Mesh& mesh, const Tissue& tissue, double voltage, cudaStream_t stream) {
   gpu::GpuCg cg(stream);
-  return solvePotential(mesh, tissue, voltage, cg, std::min(settings.tolerance, 1e-10));
+  return solvePotential(mesh, tissue, voltage, cg);  // the CPU path's tolerance
 }
 
 class GpuRun : public TreatmentRun {
  public:
-  GpuRun(const Mesh& mesh, const Tissue& tissue, const Treatment& treatment,
-         const SolverSettings& settings)
-      : settings_(settings),
-        potential_(solveOnGpu(mesh, tissue, treatment.voltage, stream_.get(), settings)),
+  GpuRun(const Mesh& mesh, const Tissue& tissue, const Treatment& treatment)
+      : potential_(solveOnGpu(mesh, tissue, treatment.voltage, stream_.get())),
         stepper_(assembleHeatSystem(mesh, tissue, potential_.jouleHeat, treatment.timeStep), tissue,
                  stream_.get()),
         points_(pointsByAxis(mesh)),
@@ -53,9 +50,7 @@ class GpuRun : public TreatmentRun {
         temperatureC_(mesh.points.size() / 3),
         death_(mesh.points.size() / 3) {}
 
-  SolveReport step() override {
-    return stepper_.step(settings_.tolerance, settings_.maxIterations);
-  }
+  SolveReport step() override { return stepper_.step(kHeatTolerance, kHeatMaxIterations); }
   double time() const override { return stepper_.time(); }
   double maxTemperatureK() const override { return stepper_.maxTemperature(); }
   std::vector<double> temperatureK() const override { return stepper_.temperature(); }
@@ -72,7 +67,6 @@ class GpuRun : public TreatmentRun {
   std::string solverName() const override { return "GPU Jacobi-PCG (cuSPARSE SpMV)"; }
 
  private:
-  SolverSettings settings_;
   CudaStream stream_;
   CudaEvent ready_;
   Potential potential_;
@@ -94,10 +88,9 @@ bool gpuAvailable() {
 }
 
 std::unique_ptr<TreatmentRun> makeGpuRun(const Mesh& mesh, const Tissue& tissue,
-                                         const Treatment& treatment,
-                                         const SolverSettings& settings) {
+                                         const Treatment& treatment) {
   if (!gpuAvailable()) return nullptr;
-  return std::make_unique<GpuRun>(mesh, tissue, treatment, settings);
+  return std::make_unique<GpuRun>(mesh, tissue, treatment);
 }
 
 }  // namespace rfa::app

@@ -44,9 +44,8 @@ TEST(GpuAgreement, TemperatureAndDamageMatchTheCpuPath) {
   Treatment treatment;
   treatment.voltage = 20.0;
   treatment.timeStep = 1.0;
-  SolverSettings settings;
-  auto cpu = makeCpuRun(mesh, tissue, treatment, settings);
-  auto gpu = makeGpuRun(mesh, tissue, treatment, settings);
+  auto cpu = makeCpuRun(mesh, tissue, treatment);
+  auto gpu = makeGpuRun(mesh, tissue, treatment);
   ASSERT_TRUE(gpu);
   EXPECT_NEAR(gpu->potential().power, cpu->potential().power, 1e-6 * cpu->potential().power);
   for (int step = 0; step < 20; ++step) {
@@ -68,7 +67,7 @@ TEST(GpuAgreement, TemperatureAndDamageMatchTheCpuPath) {
 TEST(GpuAgreement, RenderFieldsLiveInGpuMemory) {
   if (!gpuAvailable()) GTEST_SKIP() << "no GPU here";
   const Mesh mesh = electrodeBox();
-  auto gpu = makeGpuRun(mesh, liverTissue(), Treatment{}, SolverSettings{});
+  auto gpu = makeGpuRun(mesh, liverTissue(), Treatment{});
   ASSERT_TRUE(gpu);
   gpu->step();
   const RenderFields fields = gpu->renderFields();
