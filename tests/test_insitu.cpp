@@ -336,14 +336,21 @@ TEST_P(InSitu, ATimeBudgetLowersTheParticleBudgetToMeetIt) {
   RenderSettings settings = smallFrame();
   settings.width = 320;
   settings.height = 240;
-  settings.particleBudget = 8'000'000;
-  context.setSettings(settings);
   context.shareMesh(solver.pointsView(), solver.tetsView());
   context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  // A frame whose particles cost most of its time, so that a third of it is
+  // reachable: 8M particles take tens of ms on the CPU but 0.1 ms on an
+  // H200, mostly fixed cost (launches, superimposing); there the budget grows.
+  std::uint64_t budget = 4'000'000;
   double unlimited = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    context.render();
-    unlimited = context.report().renderMs;
+  while (unlimited < 2.0 && budget < 512'000'000) {
+    budget *= 2;
+    settings.particleBudget = budget;
+    context.setSettings(settings);
+    for (int i = 0; i < 3; ++i) {
+      context.render();
+      unlimited = context.report().renderMs;
+    }
   }
   const double target = unlimited / 3.0;
   context.setTimeBudget({.msPerFrame = target});
@@ -352,7 +359,7 @@ TEST_P(InSitu, ATimeBudgetLowersTheParticleBudgetToMeetIt) {
     context.render();
     if (frame >= 10) settled.push_back(context.report().renderMs);
   }
-  EXPECT_LT(context.report().particleBudget, 8'000'000u / 2);
+  EXPECT_LT(context.report().particleBudget, budget / 2);
   EXPECT_EQ(context.report().targetMs, target);
   // The median of the last 6 frames, loosely: a shared 2-core machine's
   // single frame times jitter by a third.

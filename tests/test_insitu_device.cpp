@@ -183,6 +183,10 @@ TEST_F(InSituDevice, ASnapshotCopiesTheFieldOnTheDeviceAndFreesTheSolversArray) 
   InSituContext gpu({.backend = BackendKind::Cuda, .snapshotFields = true});
   gpu.setSettings(settings());
   device.share(gpu);
+  // A first frame uploads the TF's table (FrameStats::bytesUploaded counts it);
+  // the frame under test then uploads nothing.
+  gpu.render();
+  gpu.updateField("density");
   gpu.renderAsync();
   // The solver overwrites its field while the frame runs: the frame reads the copy.
   device.field.write(std::vector<float>(host.field.size(), 1e30f));
