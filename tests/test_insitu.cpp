@@ -321,6 +321,19 @@ TEST(TimeBudget, RisesBackAndStaysWithinItsBounds) {
   EXPECT_EQ(controller.budget(), 10'000u);  // never below the minimum
 }
 
+TEST(TimeBudget, ATargetBelowTheFixedCostGoesToTheMinimumAtOnce) {
+  // A 640x480 CPU frame: 23 ms of superimposing whatever the budget.
+  const Plant plant{23.0, 1e-5};
+  detail::TimeBudgetController controller(2'000'000, 10'000);
+  int frames = 0;
+  while (controller.budget() > 10'000u && frames < 20) {
+    controller.update(plant(controller.budget()), 2.6);
+    ++frames;
+  }
+  EXPECT_LE(frames, 3);  // two frames to estimate the fixed cost (halving took 8)
+  EXPECT_TRUE(controller.atMinimum());
+}
+
 TEST(TimeBudget, NoiseInsideTheDeadBandLeavesTheBudget) {
   detail::TimeBudgetController controller(1'000'000, 10'000);
   for (const double ms : {10.1, 9.9, 10.15, 9.85}) controller.update(ms, 10.0);
@@ -376,10 +389,77 @@ TEST_P(InSitu, ATimeBudgetLowersTheParticleBudgetToMeetIt) {
   EXPECT_GE(report.solverMs, 5.0);
   EXPECT_GE(report.intervalMs, report.solverMs);
   EXPECT_NEAR(report.targetMs, 0.25 * report.intervalMs, 1e-9);
-  EXPECT_NEAR(report.share, report.renderMs / report.intervalMs, 1e-12);
+  EXPECT_NEAR(report.share, report.frameMs / report.intervalMs, 1e-12);
+  EXPECT_GE(report.frameMs, report.renderMs);
   EXPECT_THROW(context.setTimeBudget({.share = 1.0}), InvalidArgumentError);
   EXPECT_THROW(context.setTimeBudget({.msPerFrame = 5.0, .share = 0.1}), InvalidArgumentError);
   EXPECT_THROW(context.setTimeBudget({.msPerFrame = -1.0}), InvalidArgumentError);
+}
+
+// A solver step that takes `ms` of wall time (busy: a sleep's wake-up is
+// coarser than the steps here).
+void solverStep(double ms) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(ms);
+  while (std::chrono::steady_clock::now() < end) {
+  }
+}
+
+TEST_P(InSitu, AShareBudgetSkipsFramesItsFewestParticlesCannotAfford) {
+  SolverArrays solver(test::spxMesh());
+  InSituContext context({.backend = GetParam()});
+  RenderSettings settings = smallFrame();
+  settings.width = 320;
+  settings.height = 240;
+  settings.particleBudget = 10'000;  // the controller's minimum: it cannot go lower
+  context.setSettings(settings);
+  context.shareMesh(solver.pointsView(), solver.tetsView());
+  context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
+  double frameMs = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    context.render();
+    frameMs = context.report().frameMs;
+  }
+  // Steps of half a frame: without skipping, frames would take 2/3 of the time.
+  const double stepMs = 0.5 * frameMs;
+  context.setTimeBudget({.share = 0.1});
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  double inRender = 0.0;
+  int rendered = 0, skipped = 0, dueButSkipped = 0;
+  for (int call = 0; call < 400; ++call) {
+    solverStep(stepMs);
+    const bool due = context.frameDue();
+    const Image before = context.image();
+    const auto callStart = Clock::now();
+    context.render();
+    inRender += std::chrono::duration<double, std::milli>(Clock::now() - callStart).count();
+    if (context.report().skipped) {
+      ++skipped;
+      dueButSkipped += due;
+      EXPECT_TRUE(identical(context.image(), before));  // the last frame's image
+    } else {
+      ++rendered;
+    }
+  }
+  const double wall = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  EXPECT_GT(rendered, 3);
+  EXPECT_GT(skipped, 4 * rendered);  // about 17 of 18 calls
+  EXPECT_EQ(context.report().skippedCalls, static_cast<std::uint64_t>(skipped));
+  EXPECT_EQ(dueButSkipped, 0);  // frameDue() foretells each skip
+  // The renderer's share of the wall time, loosely (a shared 2-core
+  // machine's frames jitter): about 0.1, where 0.67 without skipping.
+  EXPECT_LT(inRender / wall, 0.2) << rendered << " frames, " << skipped << " skipped";
+  EXPECT_EQ(context.report().particleBudget, 10'000u);
+
+  // A solver slow enough for the share: every call renders.
+  context.setTimeBudget({.share = 0.5});
+  for (int call = 0; call < 4; ++call) {
+    solverStep(3.0 * frameMs);
+    EXPECT_TRUE(context.frameDue());
+    context.render();
+    EXPECT_FALSE(context.report().skipped);
+  }
+  EXPECT_EQ(context.report().skippedCalls, 0u);
 }
 
 PBVR_INSTANTIATE_FOR_BACKENDS(InSitu);

@@ -31,6 +31,9 @@ module pbvr
     real(c_double) :: render_ms, solver_ms, interval_ms, target_ms, share
     real(c_double) :: estimated_rmse
     integer(c_int32_t) :: stopped_by
+    real(c_double) :: frame_ms
+    integer(c_int32_t) :: skipped
+    integer(c_int64_t) :: skipped_calls
   end type
 
   ! The C enums are ints: the status comes back as integer(c_int).
@@ -77,6 +80,11 @@ module pbvr
     integer(c_int) function pbvr_render(ctx) bind(c)
       import :: c_int, c_int64_t
       integer(c_int64_t), value :: ctx
+    end function
+    integer(c_int) function pbvr_frame_due(ctx, due) bind(c)
+      import :: c_int, c_int32_t, c_int64_t
+      integer(c_int64_t), value :: ctx
+      integer(c_int32_t), intent(out) :: due
     end function
     integer(c_int) function pbvr_get_frame_stats(ctx, stats) bind(c)
       import :: c_int, c_int64_t, pbvr_frame_stats

@@ -306,6 +306,37 @@ static void invalidCalls(void) {
   CHECK(pbvr_context_create(PBVR_BACKEND_CPU, 8u, &ctx) == PBVR_STATUS_INVALID_ARGUMENT);
 }
 
+/* A share budget whose fewest particles cost more than the share skips calls,
+ * and pbvr_frame_due says so first. */
+static void shareBudgetSkips(void) {
+  pbvr_frame_stats stats;
+  pbvr_context ctx = newContext();
+  pbvr_array ax = floats(x, POINTS, 0), ay = floats(y, POINTS, 0), az = floats(z, POINTS, 0);
+  pbvr_array at = indices(tets, PBVR_TYPE_INT32, 4 * CELLS), af = floats(field, POINTS, 0);
+  int32_t due = 0;
+  CHECK_OK(pbvr_share_mesh(ctx, &ax, &ay, &az, &at, CELLS));
+  CHECK_OK(pbvr_share_field(ctx, "f", &af));
+  CHECK_OK(pbvr_frame_due(ctx, &due));
+  CHECK(due == 1); /* no budget */
+  CHECK(pbvr_frame_due(ctx, NULL) == PBVR_STATUS_INVALID_ARGUMENT);
+  CHECK_OK(pbvr_set_particle_budget(ctx, 1e4)); /* the controller's fewest */
+  CHECK_OK(pbvr_set_time_budget(ctx, 0.0, 0.01));
+  renderInto(ctx, packed, &stats);
+  CHECK(stats.skipped == 0 && stats.frame_ms > 0.0 && stats.frame_ms >= stats.render_ms);
+  /* 1% of the wall time: the next frame is due after 99 frames' time. */
+  CHECK_OK(pbvr_frame_due(ctx, &due));
+  CHECK(due == 0);
+  renderInto(ctx, other, &stats);
+  CHECK(stats.skipped == 1 && stats.skipped_calls == 1);
+  CHECK(sameImage(packed, other));
+  CHECK_OK(pbvr_set_time_budget(ctx, 0.0, 0.0));
+  CHECK_OK(pbvr_frame_due(ctx, &due));
+  CHECK(due == 1);
+  renderInto(ctx, other, &stats);
+  CHECK(stats.skipped == 0 && stats.skipped_calls == 0);
+  CHECK_OK(pbvr_context_destroy(ctx));
+}
+
 static void asynchronous(void) {
   pbvr_frame_stats stats;
   pbvr_context ctx = newContext();
@@ -377,6 +408,7 @@ int main(int argc, char** argv) {
   snapshots();
   invalidCalls();
   asynchronous();
+  shareBudgetSkips();
   progressive();
   if (failures > 0) {
     fprintf(stderr, "test_insitu_c: %d check(s) failed\n", failures);

@@ -18,7 +18,8 @@
 // mixed values (never a crash: indices are validated when shared, and a mesh
 // whose coordinates change needs shareMesh).
 //
-// Frames are synchronous: render() returns when the image is complete.
+// render() returns when the image is complete; renderAsync() (CUDA) when the
+// frame is enqueued, and waitFrame() ends it.
 //
 // Host or GPU memory: arrays CUDA reports as device (or managed) memory of
 // the current device are read on the GPU, where they are, by a context on the
@@ -56,7 +57,11 @@ struct TimeBudget {
   double msPerFrame = 0.0;
   /// Share of the wall time between the starts of two frames, in (0, 1):
   /// the target is share * that interval (0.1: rendering takes about 10% of
-  /// the solver's wall time). 0: no such limit.
+  /// the solver's wall time), the frame's time being what it cost the
+  /// solver (InSituFrameReport::frameMs). When a frame of the fewest
+  /// particles the controller allows still costs more, calls are skipped
+  /// (they render nothing and keep the last image) until enough solver time
+  /// has passed for the frames to take the share. 0: no such limit.
   double share = 0.0;
   bool active() const { return msPerFrame > 0.0 || share > 0.0; }
 };
@@ -65,11 +70,20 @@ struct TimeBudget {
 struct InSituFrameReport {
   std::uint64_t particleBudget = 0;  // the budget (or opacity-mode cap) the frame used
   double renderMs = 0.0;             // the renderer's measured time (GPU on CUDA)
+  /// What the frame cost the solver: the larger of renderMs and the wall time
+  /// spent in the context's frame calls (render, or renderAsync and the wait
+  /// that ended the frame, which include launches and the image's download).
+  double frameMs = 0.0;
   double solverMs = 0.0;             // wall time from the previous frame's end to this one's start
   double intervalMs = 0.0;           // wall time from the previous frame's start to this one's
   double targetMs = 0.0;             // what the controller aimed at (0 without a budget)
-  /// renderMs / intervalMs: the share of the time the renderer took.
+  /// frameMs / intervalMs: the share of the time the renderer took.
   double share = 0.0;
+  /// A share budget skipped this call: it rendered nothing, and the image,
+  /// stats and the fields above are the last frame's.
+  bool skipped = false;
+  /// Calls skipped since the time budget was set.
+  std::uint64_t skippedCalls = 0;
 };
 
 struct InSituOptions {
@@ -148,6 +162,10 @@ class InSituContext {
   void renderAsync(void* waitEvent = nullptr);
   bool frameReady();
   void waitFrame();
+  /// False when a share budget would skip a render() called now (or its
+  /// last frame is still in flight): a solver that asks first skips its
+  /// updateField calls too. True without a share budget.
+  bool frameDue();
   /// The last frame's image (the progressive mean when progressive) and stats.
   const Image& image() const;
   const FrameStats& stats() const { return stats_; }
@@ -187,6 +205,9 @@ class InSituContext {
   std::unique_ptr<detail::TimeBudgetController> controller_;
   InSituFrameReport report_;
   std::optional<std::chrono::steady_clock::time_point> lastFrameStart_, lastFrameEnd_;
+  double frameCallMs_ = 0.0;  // wall time in the frame in flight's calls
+  bool deferred_ = false;     // the frame in the making was skipped at least once
+  bool skipFrame(std::chrono::steady_clock::time_point now) const;
   bool inFlight_ = false;
   std::string stoppedBy_;
   bool snapshotFields_ = false;

@@ -138,7 +138,10 @@ pbvr_status pbvr_set_transfer_function(pbvr_context ctx, const float* rgba, int3
  * sizes each frame's particle budget from the frames before (share: the
  * target is share * the time between frame starts; never above the
  * budget set with pbvr_set_particle_budget) and settles within about 10
- * frames. Both 0: off. GPU time on CUDA, wall time on the CPU. */
+ * frames. Both 0: off. ms_per_frame counts GPU time on CUDA, wall time on
+ * the CPU; share counts what a frame costs the solver (frame_ms), and skips
+ * calls when a frame of the fewest particles still costs more than the share
+ * (pbvr_frame_stats::skipped). */
 pbvr_status pbvr_set_time_budget(pbvr_context ctx, double ms_per_frame, double share);
 
 /* Progressive contexts (PBVR_PROGRESSIVE): each pbvr_render averages frames
@@ -163,6 +166,10 @@ pbvr_status pbvr_render_async(pbvr_context ctx, void* cuda_event);
 pbvr_status pbvr_frame_query(pbvr_context ctx);
 /* Waits for the frame in flight. */
 pbvr_status pbvr_frame_wait(pbvr_context ctx);
+/* *due = 0 when a share budget would skip a pbvr_render called now, or its
+ * last frame is still in flight; else 1 (always 1 without a share budget).
+ * A solver that asks first can skip its pbvr_update_field calls too. */
+pbvr_status pbvr_frame_due(pbvr_context ctx, int32_t* due);
 /* 1: the CUDA backend keeps the image in GPU memory (pbvr_device_image);
  * 0 (default): host memory. */
 pbvr_status pbvr_set_image_on_device(pbvr_context ctx, int32_t on_device);
@@ -198,6 +205,14 @@ typedef struct pbvr_frame_stats {
    * target error, 2 the time budget, 3 the frame limit. */
   double estimated_rmse;
   int32_t stopped_by;
+  /* The time budget, continued: what the frame cost the solver (the larger of
+   * render_ms and the wall time spent in the frame's calls); 1 when a share
+   * budget skipped this call (a frame of its fewest particles costs more than
+   * the share: nothing was rendered, the image and the fields above are the
+   * last frame's); the calls skipped since the budget was set. */
+  double frame_ms;
+  int32_t skipped;
+  uint64_t skipped_calls;
 } pbvr_frame_stats;
 
 pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats);

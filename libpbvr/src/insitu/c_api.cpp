@@ -327,6 +327,13 @@ pbvr_status pbvr_frame_wait(pbvr_context ctx) {
   return onContext(ctx, "pbvr_frame_wait", [&](InSituContext& context) { context.waitFrame(); });
 }
 
+pbvr_status pbvr_frame_due(pbvr_context ctx, int32_t* due) {
+  return onContext(ctx, "pbvr_frame_due", [&](InSituContext& context) {
+    require(due != nullptr, "due is a null pointer");
+    *due = context.frameDue() ? 1 : 0;
+  });
+}
+
 pbvr_status pbvr_set_image_on_device(pbvr_context ctx, int32_t on_device) {
   return onContext(ctx, "pbvr_set_image_on_device", [&](InSituContext& context) {
     require(on_device == 0 || on_device == 1, "on_device must be 0 or 1");
@@ -398,6 +405,9 @@ pbvr_status pbvr_get_frame_stats(pbvr_context ctx, pbvr_frame_stats* stats) {
     stats->interval_ms = report.intervalMs;
     stats->target_ms = report.targetMs;
     stats->share = report.share;
+    stats->frame_ms = report.frameMs;
+    stats->skipped = report.skipped ? 1 : 0;
+    stats->skipped_calls = report.skippedCalls;
     stats->estimated_rmse = s.estimatedRmse;
     stats->stopped_by = s.stoppedBy == "target_error"  ? 1
                         : s.stoppedBy == "time_budget" ? 2

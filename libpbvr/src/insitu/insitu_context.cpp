@@ -166,6 +166,8 @@ void InSituContext::setTimeBudget(const TimeBudget& budget) {
   if (budget.msPerFrame > 0.0 && budget.share > 0.0)
     throw InvalidArgumentError("time budget: set msPerFrame or share, not both");
   timeBudget_ = budget;
+  report_.skippedCalls = 0;
+  deferred_ = false;
   if (!budget.active()) {
     controller_.reset();
   } else if (!controller_) {
@@ -197,7 +199,15 @@ void InSituContext::renderAsync(void* waitEvent) {
   const Camera camera = camera_.value_or(
       Camera::frame(scene_->bounds(), static_cast<double>(settings_.width) / settings_.height));
   const auto start = std::chrono::steady_clock::now();
+  if (skipFrame(start)) {
+    deferred_ = true;
+    ++report_.skippedCalls;
+    report_.skipped = true;
+    return;
+  }
+  const std::uint64_t skippedCalls = report_.skippedCalls;
   report_ = {};
+  report_.skippedCalls = skippedCalls;
   if (lastFrameEnd_) report_.solverMs = milliseconds(*lastFrameEnd_, start);
   if (lastFrameStart_) report_.intervalMs = milliseconds(*lastFrameStart_, start);
   RenderSettings settings = settings_;
@@ -217,7 +227,30 @@ void InSituContext::renderAsync(void* waitEvent) {
     renderer_.renderAsync(*scene_, tf, camera, settings, frame_, waitEvent);
   }
   lastFrameStart_ = start;
+  frameCallMs_ = milliseconds(start, std::chrono::steady_clock::now());
   inFlight_ = true;
+}
+
+bool InSituContext::frameDue() {
+  if (!controller_ || timeBudget_.share <= 0.0) return true;
+  if (inFlight_) {
+    if (!frameReady()) return false;
+    waitFrame();
+  }
+  const bool skip = skipFrame(std::chrono::steady_clock::now());
+  deferred_ = deferred_ || skip;
+  return !skip;
+}
+
+bool InSituContext::skipFrame(std::chrono::steady_clock::time_point now) const {
+  // Only a share budget whose controller cannot go lower skips, and only
+  // while the solver's time since the last frame is below what makes that
+  // frame's cost the share: frame / (frame + solver) <= s.
+  if (!controller_ || timeBudget_.share <= 0.0 || !lastFrameEnd_ || frameCount() == 0)
+    return false;
+  if (!controller_->atMinimum()) return false;
+  const double s = timeBudget_.share;
+  return milliseconds(*lastFrameEnd_, now) < report_.frameMs * (1.0 - s) / s;
 }
 
 bool InSituContext::frameReady() {
@@ -227,6 +260,7 @@ bool InSituContext::frameReady() {
 void InSituContext::waitFrame() {
   if (!inFlight_) return;
   inFlight_ = false;
+  const auto waitStart = std::chrono::steady_clock::now();
   if (progressive_) {
     stats_ = progressive_->lastStats();
     stats_.stoppedBy = stopRule_ ? stoppedBy_ : "";
@@ -235,15 +269,24 @@ void InSituContext::waitFrame() {
     stats_ = frame_.stats;
   }
   lastFrameEnd_ = std::chrono::steady_clock::now();
+  frameCallMs_ += milliseconds(waitStart, *lastFrameEnd_);
   report_.renderMs = stats_.gpuMs > 0.0 ? stats_.gpuMs : stats_.totalMs;
-  if (report_.intervalMs > 0.0) report_.share = report_.renderMs / report_.intervalMs;
+  report_.frameMs = std::max(report_.renderMs, frameCallMs_);
+  if (report_.intervalMs > 0.0) report_.share = report_.frameMs / report_.intervalMs;
   if (controller_) {
-    // A share s of the time between frames: render = s * interval. (No
-    // target before the first interval is known.)
-    report_.targetMs = timeBudget_.msPerFrame > 0.0 ? timeBudget_.msPerFrame
-                                                    : timeBudget_.share * report_.intervalMs;
-    controller_->update(report_.renderMs, report_.targetMs);
+    // A share s of the time between frames: frame = s * interval. (No
+    // target before the first interval is known.) A frame that skipping
+    // deferred met its share by the wait, at the fewest particles: it leaves
+    // the budget there, which its long interval would otherwise raise.
+    if (timeBudget_.msPerFrame > 0.0) {
+      report_.targetMs = timeBudget_.msPerFrame;
+      controller_->update(report_.renderMs, report_.targetMs);
+    } else {
+      report_.targetMs = timeBudget_.share * report_.intervalMs;
+      if (!deferred_) controller_->update(report_.frameMs, report_.targetMs);
+    }
   }
+  deferred_ = false;
   stats_.bytesConverted = static_cast<std::uint64_t>(pendingConverted_);
   pendingConverted_ = 0;
 }

@@ -31,8 +31,13 @@ std::uint64_t TimeBudgetController::update(double measuredMs, double targetMs) {
   lastMs_ = measuredMs;
   fixedMs_ = std::min(fixedMs_, 0.95 * measuredMs);
   if (std::abs(targetMs / measuredMs - 1.0) <= kDeadBand) return budget_;
-  // Below the fixed cost no budget reaches the target: halve towards the minimum.
-  const double ratio = targetMs > fixedMs_ ? (targetMs - fixedMs_) / (measuredMs - fixedMs_) : 0.0;
+  // Below the fixed cost no budget reaches the target: the minimum at once
+  // (halving from a 2M budget took 8 frames of the fixed cost and more).
+  if (targetMs <= fixedMs_) {
+    budget_ = minimum_;
+    return budget_;
+  }
+  const double ratio = (targetMs - fixedMs_) / (measuredMs - fixedMs_);
   const double step = std::clamp(std::pow(ratio, kGain), 0.5, 2.0);
   const double next = std::round(p * step);
   budget_ = static_cast<std::uint64_t>(
