@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -414,10 +415,12 @@ TEST_P(InSitu, AShareBudgetSkipsFramesItsFewestParticlesCannotAfford) {
   context.setSettings(settings);
   context.shareMesh(solver.pointsView(), solver.tetsView());
   context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
-  double frameMs = 0.0;
-  for (int i = 0; i < 3; ++i) {
+  // The fastest of 5 frames: a loaded machine only makes later frames slower,
+  // which makes them skip more, not less.
+  double frameMs = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 5; ++i) {
     context.render();
-    frameMs = context.report().frameMs;
+    frameMs = std::min(frameMs, context.report().frameMs);
   }
   // Steps of half a frame: without skipping, frames would take 2/3 of the time.
   const double stepMs = 0.5 * frameMs;
@@ -426,6 +429,7 @@ TEST_P(InSitu, AShareBudgetSkipsFramesItsFewestParticlesCannotAfford) {
   const auto start = Clock::now();
   double inRender = 0.0;
   int rendered = 0, skipped = 0, dueButSkipped = 0;
+  double slowestMs = 0.0;
   for (int call = 0; call < 400; ++call) {
     solverStep(stepMs);
     const bool due = context.frameDue();
@@ -439,6 +443,7 @@ TEST_P(InSitu, AShareBudgetSkipsFramesItsFewestParticlesCannotAfford) {
       EXPECT_TRUE(identical(context.image(), before));  // the last frame's image
     } else {
       ++rendered;
+      slowestMs = std::max(slowestMs, context.report().frameMs);
     }
   }
   const double wall = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -451,10 +456,11 @@ TEST_P(InSitu, AShareBudgetSkipsFramesItsFewestParticlesCannotAfford) {
   EXPECT_LT(inRender / wall, 0.2) << rendered << " frames, " << skipped << " skipped";
   EXPECT_EQ(context.report().particleBudget, 10'000u);
 
-  // A solver slow enough for the share: every call renders.
+  // A solver slow enough for the share: every call renders (steps of 3 of the
+  // slowest frames yet, so that a loaded machine's jitter does not skip one).
   context.setTimeBudget({.share = 0.5});
   for (int call = 0; call < 4; ++call) {
-    solverStep(3.0 * frameMs);
+    solverStep(3.0 * slowestMs);
     EXPECT_TRUE(context.frameDue());
     context.render();
     EXPECT_FALSE(context.report().skipped);
