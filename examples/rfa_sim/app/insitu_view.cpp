@@ -108,6 +108,11 @@ std::string InSituView::backendName() const {
   return contexts_.front()->backend() == pbvr::BackendKind::Cuda ? "cuda" : "cpu";
 }
 
+bool InSituView::frameDue() const {
+  return std::all_of(contexts_.begin(), contexts_.end(),
+                     [](const std::unique_ptr<pbvr::InSituContext>& c) { return c->frameDue(); });
+}
+
 FrameReport InSituView::render(const RenderFields& fields, const std::string& directory,
                                int frame) {
   FrameReport report;

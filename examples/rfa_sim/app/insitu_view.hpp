@@ -43,6 +43,9 @@ class InSituView {
   /// Renders each field of `settings.fields` from `fields` (the run's
   /// renderFields()) to DIR/FIELD_NNNN.png.
   FrameReport render(const RenderFields& fields, const std::string& directory, int frame);
+  /// False when a field's time budget would skip a frame now (its fewest
+  /// particles cost more than its share): the caller skips the frame.
+  bool frameDue() const;
   std::string backendName() const;
 
  private:

@@ -74,7 +74,7 @@ std::string clock(double seconds) {
 }
 
 struct Totals {
-  int steps = 0, frames = 0;
+  int steps = 0, frames = 0, framesSkipped = 0;
   long long cgIterations = 0;
   double solverMs = 0.0, renderMs = 0.0, pngMs = 0.0, wallMs = 0.0, meshSeconds = 0.0;
   std::int64_t bytesUploaded = 0, bytesConverted = 0;
@@ -95,6 +95,7 @@ nlohmann::json summary(const Options& options, const Mesh& mesh, const Treatment
       {"max_temperature_c", last.maxTemperatureC},
       {"time_s", last.timeS},
       {"frames", totals.frames},
+      {"frames_skipped", totals.framesSkipped},
       {"fields_per_frame", options.view.fields.size()},
       {"png_ms_per_frame", perFrame(totals.pngMs)},
       {"wall_ms_per_step", perStep(totals.wallMs)},
@@ -156,11 +157,18 @@ int runTreatment(const Options& options, const Mesh& mesh, bool wantGpu, double 
       ++totals.steps;
       if (observer) observer->afterStep(step, *run);
       if (step % options.every != 0 && step != steps) continue;
-      const FrameReport frame = view.render(run->renderFields(), out, totals.frames++);
-      totals.renderMs += frame.renderMs;
-      totals.pngMs += frame.pngMs;
-      totals.bytesUploaded += frame.bytesUploaded;
-      totals.bytesConverted += frame.bytesConverted;
+      // A frame the GPU budget cannot afford yet is left out (the PNGs stay
+      // numbered in order; the last step is always rendered, so the final
+      // state is on the last PNG); the history still gets its point.
+      if (step == steps || view.frameDue()) {
+        const FrameReport frame = view.render(run->renderFields(), out, totals.frames++);
+        totals.renderMs += frame.renderMs;
+        totals.pngMs += frame.pngMs;
+        totals.bytesUploaded += frame.bytesUploaded;
+        totals.bytesConverted += frame.bytesConverted;
+      } else {
+        ++totals.framesSkipped;
+      }
       const double lesion = volumeAbove(mesh, deathProbabilities(run->damage()), kLesionThreshold);
       history.push_back({run->time(), lesion * 1e6, run->maxTemperatureK() - 273.15});
       const double elapsed = msSince(loopStart) / 1000.0;

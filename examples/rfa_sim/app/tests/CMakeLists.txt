@@ -17,6 +17,10 @@ set(_out ${CMAKE_CURRENT_BINARY_DIR}/short_run)
 add_test(NAME rfa.cli.short_run
          COMMAND ${CMAKE_COMMAND} -DRFA=$<TARGET_FILE:pbvr-rfa> -DOUT=${_out}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_short_run.cmake)
+# A GPU budget below any frame's cost: frames left out, counted, in order.
+add_test(NAME rfa.cli.budget_skips
+         COMMAND ${CMAKE_COMMAND} -DRFA=$<TARGET_FILE:pbvr-rfa> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/budget_skips
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_budget_skips.cmake)
 # A bad command line: exit 2 and one line naming the problem.
 add_test(NAME rfa.cli.bad_option COMMAND pbvr-rfa --out x --every 0)
 set_tests_properties(rfa.cli.bad_option PROPERTIES
