@@ -12,7 +12,9 @@
  * frames, 33 points per axis). With a GPU (and a CUDA build) the solver's
  * step runs as CUDA kernels on arrays in GPU memory, on a stream of its own,
  * which pbvr reads in place; --cpu keeps both on the CPU. --share S gives the
- * renderer a time budget of S (0 < S < 1) of the wall time. --async renders
+ * renderer a time budget of S (0 < S < 1) of the wall time: the particle
+ * budget shrinks, and when a frame of the fewest particles still costs more,
+ * pbvr_frame_due says which steps to leave unrendered. --async renders
  * with pbvr_render_async: the frame runs beside the solver's next step, which
  * waits for it only before it writes the field (the lifetime rule).
  *
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
   pbvr_context ctx = 0;
   pbvr_frame_stats stats;
   double aloneSeconds = 0.0, coupledSeconds = 0.0, updateSeconds = 0.0, renderSeconds = 0.0;
-  int i, j, k, c = 0, step, frames = 0, inFlight = 0, phase;
+  int i, j, k, c = 0, step, frames = 0, skipped = 0, inFlight = 0, phase;
+  double solverMemory = 0.0, pbvrMemory = 0.0;
   char backend[16];
   for (arg = 1; arg < argc; ++arg) {
     const char* next = arg + 1 < argc ? argv[arg + 1] : NULL;
@@ -135,6 +138,7 @@ int main(int argc, char** argv) {
       at.data = solver_gpu_field();
       ai.data = solver_gpu_tets();
     }
+    if (gpu) solverMemory = solver_gpu_memory_used();
     TRY(pbvr_share_mesh(ctx, &ax, &ay, &az, &ai, cells));
     TRY(pbvr_share_field(ctx, "temperature", &at));
     TRY(pbvr_set_image_size(ctx, 640, 480));
@@ -168,6 +172,14 @@ int main(int argc, char** argv) {
       if (phase == 1 && step % every == 0) {
         const double updateStart = seconds();
         double frameStart;
+        int32_t due = 1;
+        /* A share budget may say that a frame now would cost more than its
+         * share: then the step neither updates nor renders. */
+        TRY(pbvr_frame_due(ctx, &due));
+        if (!due) {
+          ++skipped;
+          continue;
+        }
         TRY(pbvr_update_field(ctx, "temperature"));
         frameStart = seconds();
         if (async) {
@@ -187,12 +199,13 @@ int main(int argc, char** argv) {
     }
     *(phase == 0 ? &aloneSeconds : &coupledSeconds) = seconds() - phaseStart;
   }
+  if (gpu) pbvrMemory = solver_gpu_memory_used() - solverMemory;
   TRY(pbvr_get_frame_stats(ctx, &stats));
   printf(
-      "insitu_minimal: %d tets, %d steps, a frame every %d (%d frames, %s); solver on the "
-      "%s, pbvr on %s\n",
-      cells, steps, every, frames, async ? "asynchronous" : "synchronous", gpu ? "GPU" : "CPU",
-      backend);
+      "insitu_minimal: %d tets, %d steps, a frame every %d (%d frames, %d skipped by the "
+      "budget, %s); solver on the %s, pbvr on %s\n",
+      cells, steps, every, frames, skipped, async ? "asynchronous" : "synchronous",
+      gpu ? "GPU" : "CPU", backend);
   printf("  solver alone       %8.3f ms a step (wall)\n", 1e3 * aloneSeconds / steps);
   printf("  solver with pbvr   %8.3f ms a step (wall)\n", 1e3 * coupledSeconds / steps);
   printf("  slowdown           %8.1f %% (the wall time's growth)\n",
@@ -205,10 +218,15 @@ int main(int argc, char** argv) {
       "downloaded %llu\n",
       (unsigned long long)stats.particles_projected, (unsigned long long)stats.bytes_converted,
       (unsigned long long)stats.bytes_uploaded, (unsigned long long)stats.bytes_downloaded);
+  if (gpu)
+    printf("  pbvr's GPU memory  %8.1f MB beyond the solver's (%.1f bytes a tet; cudaMemGetInfo)\n",
+           pbvrMemory / 1e6, pbvrMemory / cells);
   if (share > 0.0)
-    printf("  time budget %.0f%%: particle budget %llu, render %.3f ms, achieved share %.1f%%\n",
-           100.0 * share, (unsigned long long)stats.particle_budget, stats.render_ms,
-           100.0 * stats.share);
+    printf(
+        "  time budget %.0f%%: particle budget %llu, render %.3f ms, frame %.3f ms, last "
+        "frame's share %.1f%%\n",
+        100.0 * share, (unsigned long long)stats.particle_budget, stats.render_ms, stats.frame_ms,
+        100.0 * stats.share);
   if (png) TRY(pbvr_write_png(ctx, png));
   if (gpu) solver_gpu_free();
   pbvr_context_destroy(ctx);

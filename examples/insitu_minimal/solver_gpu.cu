@@ -84,6 +84,12 @@ extern "C" const int* solver_gpu_tets(void) {
   return gTets;
 }
 
+extern "C" double solver_gpu_memory_used(void) {
+  size_t free = 0, total = 0;
+  if (cudaMemGetInfo(&free, &total) != cudaSuccess) return 0.0;
+  return static_cast<double>(total - free);
+}
+
 extern "C" void solver_gpu_free(void) {
   cudaFree(gX);
   cudaFree(gY);

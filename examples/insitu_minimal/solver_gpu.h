@@ -24,6 +24,8 @@ const float* solver_gpu_y(void);
 const float* solver_gpu_z(void);
 const float* solver_gpu_field(void);
 const int* solver_gpu_tets(void);
+/* Bytes of the device's memory in use (cudaMemGetInfo): by every process. */
+double solver_gpu_memory_used(void);
 void solver_gpu_free(void);
 
 #ifdef __cplusplus

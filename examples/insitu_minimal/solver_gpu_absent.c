@@ -28,4 +28,7 @@ const float* solver_gpu_field(void) {
 const int* solver_gpu_tets(void) {
   return NULL;
 }
+double solver_gpu_memory_used(void) {
+  return 0.0;
+}
 void solver_gpu_free(void) {}
