@@ -233,6 +233,7 @@ void drawHelp(ViewerState& state, float width, float height) {
   ImGui::BulletText("R: reset the view");
   ImGui::BulletText("[ and ]: subpixel level down, up");
   ImGui::BulletText("P: progressive frames on or off");
+  ImGui::BulletText("F11: the image and its settings (pbvr-render --settings renders it)");
   ImGui::BulletText("F12: screenshot (PNG)");
   if (state.coupled) ImGui::BulletText("Space: pause or resume the solver; N: single step");
   ImGui::BulletText("Escape or Ctrl+Q: quit");

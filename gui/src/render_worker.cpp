@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "pbvr/error.hpp"
+#include "pbvr/image.hpp"
 #include "pbvr/scene.hpp"
 #include "tf_design.hpp"
 
@@ -18,10 +19,6 @@ namespace {
 
 constexpr int kHistogramBins = 128;
 constexpr int kRenderNice = 10;
-
-std::uint8_t toByte(float value) {
-  return static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f));
-}
 
 // As pbvr-render's setRange: the view's range, else the field's, widened
 // when constant (a TF needs min < max).

@@ -21,6 +21,7 @@
 #include "pbvr/error.hpp"
 #include "pbvr/image.hpp"
 #include "pbvr_gui/orbit_control.hpp"
+#include "view_settings.hpp"
 #ifdef PBVR_GUI_CUDA_INTEROP
 #include "cuda_gl_image.hpp"
 #endif
@@ -41,6 +42,7 @@ struct Input {
   Drag drag = Drag::None;
   int button = 0;
   bool screenshot = false;
+  bool image = false;  // F11: the last frame's image and settings
 };
 
 void handleKeys(Window& window, ViewerState& state, Input& input) {
@@ -74,6 +76,9 @@ void handleKeys(Window& window, ViewerState& state, Input& input) {
         break;
       case GLFW_KEY_P:
         state.view.progressive = !state.view.progressive;
+        break;
+      case GLFW_KEY_F11:
+        input.image = true;
         break;
       case GLFW_KEY_F12:
         input.screenshot = true;
@@ -128,6 +133,30 @@ void writeScreenshot(const std::string& path, int width, int height) {
                         1.0f};
   }
   writePng(path, image);
+}
+
+/// The last finished frame's pixels as PNG (the renderer's image, not the
+/// window) and, beside it, the settings it was rendered with, its progressive
+/// frame count the frames it had accumulated: `pbvr-render --settings` of that
+/// file renders the same RGB (the viewer's alpha is opaque; with the time
+/// budget on, the particle budget varied frame to frame and it cannot).
+/// Returns what to show on the panel.
+std::string writeFrameImage(const std::string& stem, const FinishedFrame& frame) {
+  if (frame.onDevice)
+    return "the image is on the GPU (CUDA-OpenGL): turn progressive frames on to write it";
+  Image image(frame.width, frame.height);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    const std::uint8_t* p = &frame.rgba[4 * i];
+    image.pixels[i] = {p[0] / 255.0f, p[1] / 255.0f, p[2] / 255.0f, 1.0f};
+  }
+  tools::ViewSettings view = frame.view;
+  view.render.width = frame.width;
+  view.render.height = frame.height;
+  view.progressive = true;
+  view.progressiveFrames = std::max(frame.framesAccumulated, 1);
+  writePng(stem + ".png", image);
+  tools::writeViewSettings(stem + ".json", view);
+  return "wrote " + stem + ".png and .json (" + std::to_string(view.progressiveFrames) + " frames)";
 }
 
 class Log {
@@ -189,7 +218,7 @@ int runViewer(Window& window, ViewerState& state, RenderWorker& worker, const Ap
   Input input;
   std::optional<tools::ViewSettings> sent;
   std::uint64_t serial = 0;
-  int screenshots = 0;
+  int screenshots = 0, images = 0;
   std::vector<double> busyIntervals;  // UI frame intervals while the renderer works
   auto lastFrameStart = Clock::now();
   auto lastRenderFrame = Clock::now();
@@ -252,6 +281,18 @@ int runViewer(Window& window, ViewerState& state, RenderWorker& worker, const Ap
     glClearColor(bg.r, bg.g, bg.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (input.image && state.haveFrame) {
+      input.image = false;
+      char name[32];
+      std::snprintf(name, sizeof name, "/pbvr-view-image-%03d", ++images);
+      const std::string stem = options.screenshotDir + name;
+      try {
+        state.message = writeFrameImage(stem, state.frame);
+        log.write({{"image", stem}, {"frames_accumulated", state.frame.framesAccumulated}});
+      } catch (const Error& error) {
+        state.message = error.what();
+      }
+    }
     if (input.screenshot) {
       input.screenshot = false;
       char name[32];

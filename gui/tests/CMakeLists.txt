@@ -38,7 +38,8 @@ find_package(Python3 COMPONENTS Interpreter)
 if(PBVR_XVFB AND PBVR_XDOTOOL AND Python3_Interpreter_FOUND)
   add_test(NAME gui.window
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/gui/window_test.sh $<TARGET_FILE:pbvr-view>
-                   ${PBVR_TEST_DATA_DIR}/spx.inp ${CMAKE_CURRENT_BINARY_DIR}/window)
+                   ${PBVR_TEST_DATA_DIR}/spx.inp ${CMAKE_CURRENT_BINARY_DIR}/window
+                   $<TARGET_FILE:pbvr-render>)
   # Software OpenGL and a CPU renderer on the same cores: alone, not beside other tests.
   set_tests_properties(gui.window PROPERTIES LABELS gui TIMEOUT 120 RUN_SERIAL TRUE)
 else()

@@ -5,10 +5,12 @@
       viewer's --log that satisfies every condition (KEY>=N, KEY<=N, KEY==N,
       KEY!=N; KEY may index a list: opacity.1.1) and prints it as JSON.
   window_check.py wait-shot LOG TIMEOUT N      waits for the N-th screenshot line, prints its path.
+  window_check.py wait-image LOG TIMEOUT N     the same for the N-th image (F11) line: its stem.
   window_check.py shot PNG PANEL_WIDTH        checks that the volume (left of the
       panel) and the panel (text on its background) are both on the screenshot.
   window_check.py differ A.png B.png PANEL_WIDTH MIN  the volume regions differ
       by a mean absolute difference of at least MIN (0..255).
+  window_check.py same A.png B.png    the same size and the same RGB in every pixel.
 """
 import json
 import struct
@@ -102,15 +104,26 @@ def wait(log, timeout, conditions):
     sys.exit(f"timed out waiting for {conditions}; last frame line: {last}")
 
 
-def wait_shot(log, timeout, count):
+def wait_written(log, timeout, count, key):
     deadline = time.time() + float(timeout)
     while time.time() < deadline:
-        shots = [l for l in lines(log) if "screenshot" in l]
-        if len(shots) >= int(count):
-            print(shots[int(count) - 1]["screenshot"])
+        written = [l for l in lines(log) if key in l]
+        if len(written) >= int(count):
+            print(written[int(count) - 1][key])
             return
         time.sleep(0.1)
-    sys.exit(f"timed out waiting for screenshot {count}")
+    sys.exit(f"timed out waiting for {key} {count}")
+
+
+def same(first, second):
+    wa, ha, a = read_png(first)
+    wb, hb, b = read_png(second)
+    if (wa, ha) != (wb, hb):
+        sys.exit(f"{first} is {wa}x{ha}, {second} {wb}x{hb}")
+    differing = sum(1 for row_a, row_b in zip(a, b) for p, q in zip(row_a, row_b) if p != q)
+    print(f"{first} vs {second}: {wa}x{ha}, {differing} pixels differ")
+    if differing:
+        sys.exit(f"{differing} of {wa * ha} pixels differ")
 
 
 def regions(path, panel_width):
@@ -156,7 +169,11 @@ if __name__ == "__main__":
     if command == "wait":
         wait(args[0], args[1], args[2:])
     elif command == "wait-shot":
-        wait_shot(*args)
+        wait_written(*args, "screenshot")
+    elif command == "wait-image":
+        wait_written(*args, "image")
+    elif command == "same":
+        same(*args)
     elif command == "shot":
         check_shot(*args)
     elif command == "differ":

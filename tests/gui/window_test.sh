@@ -6,9 +6,10 @@
 # orbits (azimuth changes, the image changes); ']' raises the subpixel level
 # (the opacity-correct model then draws more particles); dragging the TF's
 # last opacity point down lowers its opacity (fewer particles emitted, the
-# image changes); Escape quits with status 0.
+# image changes); Escape quits with status 0; with PBVR_RENDER, the image and
+# settings F11 wrote after the orbit render to the same pixels in pbvr-render.
 set -euo pipefail
-VIEWER=$1 MESH=$2 WORK=$3
+VIEWER=$1 MESH=$2 WORK=$3 RENDER=${4:-}
 CHECK="python3 $(dirname "$0")/window_check.py"
 PANEL=380  # gui/src/panel.hpp kPanelWidth
 LOG=$WORK/log.jsonl
@@ -52,6 +53,9 @@ echo "azimuth $(field "$orbited" "v['azimuth']"), elevation $(field "$orbited" "
 shot2=$(screenshot 2)
 $CHECK differ "$shot1" "$shot2" $PANEL 1.0
 
+key F11  # the orbited view's image and settings, for pbvr-render below
+image=$($CHECK wait-image "$LOG" 20 1)
+
 echo "== subpixel level 2 -> 3 (']')"
 before=$(field "$orbited" "v['particles_generated']")
 key bracketright
@@ -81,4 +85,11 @@ viewer="" app=""
 cat "$WORK/viewer.out"
 [ "$status" -eq 0 ] || { echo "viewer exited with $status" >&2; cat "$WORK/viewer.err" >&2; exit 1; }
 grep -q "UI frames" "$WORK/viewer.out"
+
+if [ -n "$RENDER" ]; then
+  echo "== pbvr-render --settings renders the viewer's image (F11) pixel for pixel"
+  echo "$image.json: $(field "$(cat "$image.json")" "v['progressive']")"
+  "$RENDER" "$MESH" --settings "$image.json" -o "$WORK/render.png" >"$WORK/render.out"
+  $CHECK same "$image.png" "$WORK/render.png"
+fi
 echo "window test passed"

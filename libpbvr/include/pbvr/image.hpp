@@ -22,6 +22,11 @@ struct Image {
   const Rgba& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
 };
 
+/// The 8-bit value writePng writes for `v`: clamped to [0, 1], v * 255
+/// rounded (in double), NaN to 0. Programs that show an image in 8 bits (the
+/// viewer) use it too, so that what they show is what writePng writes.
+std::uint8_t toByte(float v);
+
 /// Writes an 8-bit RGBA PNG. Values are clamped to [0, 1] and written linearly
 /// (v * 255, rounded): no sRGB curve is applied, as VTK and ParaView do for
 /// their colour maps. Throws FileError if the file cannot be written.

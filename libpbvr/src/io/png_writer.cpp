@@ -23,6 +23,13 @@
 #include "pbvr/image.hpp"
 
 namespace pbvr {
+
+std::uint8_t toByte(float v) {
+  if (!(v > 0.0f)) return 0;  // also NaN
+  if (v >= 1.0f) return 255;
+  return static_cast<std::uint8_t>(std::lround(static_cast<double>(v) * 255.0));
+}
+
 namespace {
 
 using detail::kPngBytesPerPixel;
@@ -58,12 +65,6 @@ void appendChunk(std::vector<std::uint8_t>& out, const char (&type)[5], const st
   const uLong crc =
       crc32(crc32(0L, Z_NULL, 0), out.data() + crcBegin, static_cast<uInt>(out.size() - crcBegin));
   appendBigEndian32(out, static_cast<std::uint32_t>(crc));
-}
-
-std::uint8_t toByte(float v) {
-  if (!(v > 0.0f)) return 0;  // also NaN
-  if (v >= 1.0f) return 255;
-  return static_cast<std::uint8_t>(std::lround(static_cast<double>(v) * 255.0));
 }
 
 [[noreturn]] void throwZlibError(const char* call, int code, const z_stream& stream) {
