@@ -158,7 +158,8 @@ int main(int argc, char** argv) {
   app.add_option("--opacity", o.opacity, "the TF's largest opacity");
   app.add_option("--density", o.density)->check(CLI::IsMember({"paper", "opacity"}));
   app.add_option("--unit-distance", o.unitDistance);
-  app.add_option("--compositing", o.compositing)->check(CLI::IsMember({"auto", "dense", "sparse"}));
+  app.add_option("--compositing", o.compositing)
+      ->check(CLI::IsMember({"auto", "dense", "sparse", "binary-swap"}));
   app.add_option("--partition", o.partition)->check(CLI::IsMember({"contiguous", "scattered"}));
   app.add_option("--wall", o.wall, "COLUMNSxROWS tiles, each written by its owner");
   app.add_option("--repeat", o.repeat, "frames to time");

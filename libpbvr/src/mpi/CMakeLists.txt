@@ -1,6 +1,7 @@
 # pbvr_mpi: compositing over MPI ranks. The core library (pbvr) never links
 # MPI; this library adds it (docs/architecture.md, decision 13).
 add_library(pbvr_mpi STATIC
+  binary_swap_compositor.cpp
   dense_compositor.cpp
   display_layout.cpp
   distributed_renderer.cpp

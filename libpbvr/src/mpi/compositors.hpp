@@ -1,4 +1,4 @@
-// pbvr: the two ways of taking the per-subpixel minimum of the ranks' keys.
+// pbvr: the three ways of taking the per-subpixel minimum of the ranks' keys.
 //
 // Both leave in `own` the minima over all ranks of the keys of rects[rank]
 // (row-major over it) and return the keys this rank sent to others.
@@ -34,5 +34,13 @@ std::uint64_t compositeDense(MPI_Comm comm, int rank, const KeyFrame& keys,
 std::uint64_t compositeSparse(MPI_Comm comm, int rank, const KeyFrame& keys,
                               const std::vector<SubpixelRect>& rects, std::uint64_t chunk,
                               CompositeBuffers& buffers, std::vector<std::uint64_t>& own);
+
+/// Binary swap over the touched tiles (folding the ranks past the largest
+/// power of two first), then direct send of each tile's final keys to the
+/// owners (compositeSparse). Rewrites `keys` (the frame's scratch). Rects may
+/// overlap.
+std::uint64_t compositeBinarySwap(MPI_Comm comm, int rank, KeyFrame& keys,
+                                  const std::vector<SubpixelRect>& rects, std::uint64_t chunk,
+                                  CompositeBuffers& buffers, std::vector<std::uint64_t>& own);
 
 }  // namespace pbvr::mpi::detail

@@ -71,16 +71,20 @@ const char* compositingName(Compositing compositing) {
     case Compositing::Dense:
       return "dense";
     case Compositing::Sparse:
+      return "sparse";
+    case Compositing::BinarySwap:
       break;
   }
-  return "sparse";
+  return "binary-swap";
 }
 
 Compositing parseCompositing(const std::string& name) {
   if (name == "auto") return Compositing::Auto;
   if (name == "dense") return Compositing::Dense;
   if (name == "sparse") return Compositing::Sparse;
-  throw InvalidArgumentError("unknown compositing '" + name + "' (choose auto, dense or sparse)");
+  if (name == "binary-swap") return Compositing::BinarySwap;
+  throw InvalidArgumentError("unknown compositing '" + name +
+                             "' (choose auto, dense, sparse or binary-swap)");
 }
 
 }  // namespace pbvr::mpi

@@ -141,10 +141,20 @@ void DistributedRenderer::frame(const Scene& scene, const TransferFunction& tf,
   for (const PixelRect& region : layout.regions)
     rects.push_back(
         detail::keyRect(region, margin, settings.width, settings.height, settings.subpixelLevel));
-  stats.keysSent +=
-      used == Compositing::Dense
-          ? detail::compositeDense(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_)
-          : detail::compositeSparse(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_);
+  switch (used) {
+    case Compositing::Dense:
+      stats.keysSent +=
+          detail::compositeDense(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_);
+      break;
+    case Compositing::BinarySwap:
+      stats.keysSent +=
+          detail::compositeBinarySwap(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_);
+      break;
+    default:
+      stats.keysSent +=
+          detail::compositeSparse(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_);
+      break;
+  }
   stats.compositeMs += msSince(start);
 
   start = Clock::now();

@@ -59,9 +59,15 @@ enum class Compositing {
   /// (KeyFrame::touched), clipped to each owner's region, straight to that
   /// owner (direct send); the owner takes the minima.
   Sparse,
+  /// Binary swap over the touched tiles: log2(ranks) rounds in which pairs
+  /// of ranks halve the tiles they hold and min-merge the partner's, then
+  /// each tile's final keys go straight to its owners. A rank sends at most
+  /// its touched tiles a round, to one partner: fewer messages than direct
+  /// send where many ranks touch the same tiles.
+  BinarySwap,
 };
 const char* compositingName(Compositing compositing);
-/// "auto", "dense", "sparse"; InvalidArgumentError otherwise.
+/// "auto", "dense", "sparse", "binary-swap"; InvalidArgumentError otherwise.
 Compositing parseCompositing(const std::string& name);
 
 /// Which pixels each rank superimposes: regions[r] for rank r (width 0: none).
