@@ -74,9 +74,9 @@ struct InSituFrameReport {
   /// spent in the context's frame calls (render, or renderAsync and the wait
   /// that ended the frame, which include launches and the image's download).
   double frameMs = 0.0;
-  double solverMs = 0.0;             // wall time from the previous frame's end to this one's start
-  double intervalMs = 0.0;           // wall time from the previous frame's start to this one's
-  double targetMs = 0.0;             // what the controller aimed at (0 without a budget)
+  double solverMs = 0.0;    // wall time from the previous frame's end to this one's start
+  double intervalMs = 0.0;  // wall time from the previous frame's start to this one's
+  double targetMs = 0.0;    // what the controller aimed at (0 without a budget)
   /// frameMs / intervalMs: the share of the time the renderer took.
   double share = 0.0;
   /// A share budget skipped this call: it rendered nothing, and the image,

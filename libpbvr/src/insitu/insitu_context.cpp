@@ -246,8 +246,7 @@ bool InSituContext::skipFrame(std::chrono::steady_clock::time_point now) const {
   // Only a share budget whose controller cannot go lower skips, and only
   // while the solver's time since the last frame is below what makes that
   // frame's cost the share: frame / (frame + solver) <= s.
-  if (!controller_ || timeBudget_.share <= 0.0 || !lastFrameEnd_ || frameCount() == 0)
-    return false;
+  if (!controller_ || timeBudget_.share <= 0.0 || !lastFrameEnd_ || frameCount() == 0) return false;
   if (!controller_->atMinimum()) return false;
   const double s = timeBudget_.share;
   return milliseconds(*lastFrameEnd_, now) < report_.frameMs * (1.0 - s) / s;
