@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Run on the GPU machine with gpu/stage carried (scripts/gpu/stage_session.sh
-# made it): the CUDA tests, the RFA GPU path, the in-situ measurements, the
-# 50.9M-tet run with its memory, bench_render base against new, and
-# compute-sanitizer; each stage stops starting new work past its time mark so
-# that the whole fits a 300 s call. Logs go to $OUT.
+# made it): the CUDA tests, bench_render base against new (3 repetitions,
+# medians), the in-situ measurements (the solver alone, a frame every step, a
+# 10% share, synchronous and async, at 196k and 10M tets), the RFA GPU path,
+# CUDA time to an error, the 50.9M-tet run with pbvr's memory,
+# compute-sanitizer and bench_render of a second base when staged; each
+# stage starts only before its time mark, so that the whole fits a 300 s call.
+# Logs go to $OUT (no PNG sequences: too many files come back).
 set -uo pipefail
 s="$(cd "$(dirname "$0")" && pwd)"; out="${OUT:-/tmp/out}"; mkdir -p "$out"
 export PBVR_DATA_DIR="$s/data"
@@ -12,46 +15,68 @@ for d in /usr/local/cuda/lib64 /usr/local/cuda/lib /usr/local/cuda/targets/x86_6
 failed=()
 t0=$(date +%s); el() { echo "[t=$(( $(date +%s) - t0 ))s] $*"; }
 left() { (( $(date +%s) - t0 < $1 )); }
-nvidia-smi --query-gpu=name,memory.total,clocks.max.sm,driver_version --format=csv | tee "$out/gpu.txt"
-nvcc --version 2>/dev/null | tail -1; ls /usr/local/cuda/lib64/libcusparse.so* /usr/local/cuda/lib64/libnvJitLink.so* 2>&1 | head -4
+nvidia-smi --query-gpu=name,memory.total,clocks.max.sm,driver_version --format=csv,noheader | tee "$out/gpu.txt"
+# Most important first, each stage only while time is left (marks in s):
+# a call cut short still brings back the first stages' results.
 el tests
 timeout 100 "$s/new/pbvr_tests" --gtest_filter='*cuda*:*Cuda*:InSituDevice.*:*Stress*:*Numerics*' > "$out/tests.log" 2>&1 || failed+=(pbvr_tests)
-grep -E '^\[  (FAILED|PASSED|SKIPPED) |tests ran' "$out/tests.log" | head -30
+grep -E '^\[  (FAILED|PASSED|SKIPPED) |tests ran|Failure|Expected|Which is|actual' "$out/tests.log" | head -30
 timeout 20 "$s/new/test_insitu_c" cuda > "$out/c_api.log" 2>&1 || failed+=(test_insitu_c); tail -2 "$out/c_api.log"
-el rfa
-ldd "$s/new/pbvr-rfa" | grep -i "not found"
-timeout 30 "$s/new/rfa_app_tests" > "$out/rfa_app_tests.log" 2>&1 || failed+=(rfa_app_tests)
-grep -E "OK|FAILED|PASSED|Failure|error" "$out/rfa_app_tests.log" | head
-for args in "" "--every 1 --duration 120" "--every 1 --duration 120 --gpu-budget 0.1"; do
-  echo "== pbvr-rfa $args"; timeout 40 "$s/new/pbvr-rfa" --mesh "$s/data/liver55k.pbvm" --out "$out/rfa$(echo $args | tr -d ' -.')" $args 2>&1 | tail -2
-  cat "$out/rfa$(echo $args | tr -d ' -.')/summary.json" 2>/dev/null | tr -d '\n ' ; echo
-done
-rm -f "$out"/rfaevery1*/*.png  # keep the default run's frames only
+
+el bench
+f='BM_Frame/(dragon|bluntfin|rfa|spx)/cuda|BM_CameraMove.*cuda|BM_InSitu.*cuda'
+b=(--benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true)
+bench() {  # bench VARIANT: base, new or base2 (when staged)
+  [ -x "$s/$1/bench_render" ] || return 0
+  timeout 40 "$s/$1/bench_render" --benchmark_filter="$f" "${b[@]}" > "$out/$1.log" 2>&1; echo "$1 rc=$?"
+  grep -sE "_median" "$out/$1.log" | awk -v v=$1 '{print v, $1, $2, $3}'
+}
+left 100 && bench base && bench new
+
 el insitu
 im="$s/new/insitu_minimal"
-for args in "--every 1 --steps 300" "--every 1 --steps 300 --async" "--every 1 --steps 300 --share 0.1" \
-  "--points 120 --every 1 --steps 150" "--points 120 --every 1 --steps 150 --async" "--points 120 --every 1 --steps 150 --share 0.1" "--points 120 --every 1 --steps 150 --async --share 0.1"; do
-  left 200 || break
-  echo "== insitu_minimal $args"; timeout 30 $im $args 2>&1; echo "rc=$?"
+for args in "--every 1 --steps 300" "--every 1 --steps 300 --share 0.1" "--every 1 --steps 300 --async --share 0.1" \
+  "--points 120 --every 1 --steps 150" "--points 120 --every 1 --steps 150 --share 0.1" "--points 120 --every 1 --steps 150 --async --share 0.1"; do
+  left 150 || break
+  echo "== insitu_minimal $args"; timeout 30 $im $args 2>&1 | grep -vE "^  (pbvr_update|last frame)"; echo "rc=${PIPESTATUS[0]}"
 done
+
+el rfa
+if left 175; then
+timeout 30 "$s/new/rfa_app_tests" > "$out/rfa_app_tests.log" 2>&1 || failed+=(rfa_app_tests)
+grep -E "^\[  (PASSED|FAILED)" "$out/rfa_app_tests.log" | head -4
+keys='"(frames|frames_skipped|solver_ms_per_step|render_ms_per_frame|wall_ms_per_step|render_share|lesion_volume_cm3|max_temperature_c|solver|bytes_uploaded|bytes_converted|cg_iterations_per_step)":[^,]*'
+for args in "" "--every 1 --duration 120" "--every 1 --duration 120 --gpu-budget 0.1"; do
+  left 200 || break
+  d="$out/rfa$(echo $args | tr -d ' -.')"
+  echo "== pbvr-rfa $args"; timeout 40 "$s/new/pbvr-rfa" --mesh "$s/data/liver55k.pbvm" --out "$d" $args > "$d.log" 2>&1; echo "rc=$?"
+  tr -d '\n ' < "$d/summary.json" | grep -oE "$keys" | tr '\n' ' '; echo
+  find "$d" -name '*.png' ! -name '*_0000.png' -delete
+done
+fi
+
+el evt
+# Time to an error on CUDA (issue 17): the target loop at 0.02/0.01/0.005 and
+# at each VTK mapper's own RMSE (benchmarks/results/README.md), 3 runs each.
+if [ -d "$s/refs" ] && left 215; then
+  for m in "bluntfin.pbvm --label bluntfin --unit-distance 0.25 --targets 0.02,0.01,0.005,0.0161,0.00604,0.0107" \
+           "spx.inp --label spx --unit-distance 0.3 --targets 0.02,0.01,0.005,0.0174,0.00549,0.0332"; do
+    for r in 1 2 3; do timeout 30 "$s/new/bench_error_vs_time" --mesh "$s/data/"$m --levels 3 \
+      --backend cuda --cache-dir "$s/refs" 2>&1 | grep -v '^mesh,'; done
+  done | tee "$out/evt_targets_cuda.csv" | sort | awk -F, '{print $1, $6, $7, $8, $10, $11}'
+fi
+
 el big
-if left 210; then
-nvidia-smi --query-gpu=memory.used --format=csv,noheader -lms 100 > "$out/mem_big.csv" & smi=$!
-echo "== insitu_minimal --points 205 (50.9M tets)"; timeout 40 $im --points 205 --steps 12 --every 4 --png "$out/big.png" 2>&1; echo "rc=$?"
-kill $smi; sort -n "$out/mem_big.csv" | tail -1
+if left 230; then
+echo "== insitu_minimal --points 205 (50.9M tets)"; timeout 40 $im --points 205 --steps 12 --every 4 2>&1; echo "rc=$?"
 fi
-el bench
-f='BM_Frame/(dragon|bluntfin|rfa)/cuda|BM_CameraMove|BM_Transparent/.*/cuda/percent:(0|90)'
-if left 240; then
-  timeout 45 "$s/base/bench_render" --benchmark_filter="$f" --benchmark_out="$out/base1.json" --benchmark_out_format=json > "$out/base1.log" 2>&1; echo "base rc=$?"
-  timeout 60 "$s/new/bench_render" --benchmark_filter="$f|BM_InSitu.*cuda" --benchmark_out="$out/new1.json" --benchmark_out_format=json > "$out/new1.log" 2>&1; echo "new rc=$?"
-  grep -E "^BM_" "$out/base1.log" | awk '{print "base", $1, $2, $3}'; grep -E "^BM_" "$out/new1.log" | awk '{print "new", $1, $2, $3}'
-fi
+
 el sanitizer
 cs=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null)
-if [ -n "$cs" ] && left 285; then
-  timeout 30 "$cs" --tool memcheck --error-exitcode 9 "$s/new/pbvr_tests" --gtest_filter='CpuVsCuda.*:InSituDevice.*' > "$out/cs_memcheck.log" 2>&1; echo "compute-sanitizer memcheck rc=$?"; tail -3 "$out/cs_memcheck.log"
+if [ -n "$cs" ] && left 250; then
+  timeout 30 "$cs" --tool memcheck --error-exitcode 9 "$s/new/pbvr_tests" --gtest_filter='CpuVsCuda.*:InSituDevice.*:*Share*' > "$out/cs_memcheck.log" 2>&1; echo "compute-sanitizer memcheck rc=$?"; tail -2 "$out/cs_memcheck.log"
 fi
+left 262 && bench base2
 el done
 if ((${#failed[@]} > 0)); then echo "session_run: FAILED: ${failed[*]}" >&2; exit 1; fi
 echo "session_run: the tests passed (figures above, logs in $out)"
