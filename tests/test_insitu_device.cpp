@@ -159,6 +159,43 @@ TEST_F(InSituDevice, OtherLayoutsAreConvertedOnTheDeviceAndGiveTheSameImage) {
   EXPECT_EQ(interleaved->stats().bytesConverted, static_cast<std::uint64_t>(12 * host.points()));
 }
 
+// Doubles far from the origin (issue 21's 1e7 and 1e15) in GPU memory are
+// converted relative to the mesh's centre, as a host Scene does: the image is
+// the host arrays' (same floats, same camera shift), not a lost shape.
+TEST_F(InSituDevice, DoublesFarFromTheOriginKeepTheirShape) {
+  const HostArrays host;
+  for (const double offset : {1e7, 1e15}) {
+    std::vector<double> x = host.xd, y = host.yd, z = host.zd;
+    for (double& v : x) v += offset;
+    for (double& v : y) v -= 0.5 * offset;
+    for (double& v : z) v += offset;
+    DeviceArray xd(x), yd(y), zd(z);
+    DeviceArray field(host.field);
+    DeviceArray tets(host.tets);
+    auto gpu = context();
+    gpu->shareMesh(PointsView::separate(xd.data, yd.data, zd.data, host.points()),
+                   TetsView::of(tets.data, host.cells()));
+    gpu->shareField("density", ArrayView::of(field.data, host.points()));
+    InSituContext hostArrays({.backend = BackendKind::Cuda});
+    hostArrays.setSettings(settings());
+    hostArrays.shareMesh(PointsView::separate(x.data(), y.data(), z.data(), host.points()),
+                         TetsView::of(host.tets.data(), host.cells()));
+    hostArrays.shareField("density", ArrayView::of(host.field.data(), host.points()));
+    const Image& a = gpu->render();
+    const Image& b = hostArrays.render();
+    EXPECT_EQ(gpu->stats().bytesConverted, static_cast<std::uint64_t>(12 * host.points()));
+    double difference = 0.0, drawn = 0.0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+      difference +=
+          std::abs(a.pixels[i].r - b.pixels[i].r) + std::abs(a.pixels[i].a - b.pixels[i].a);
+      drawn += b.pixels[i].a;
+    }
+    // As the first test: the device sums the volumes in another order.
+    EXPECT_LT(difference / static_cast<double>(a.pixels.size()), 1e-3) << "offset " << offset;
+    EXPECT_GT(drawn / static_cast<double>(a.pixels.size()), 0.02) << "offset " << offset;
+  }
+}
+
 TEST_F(InSituDevice, AnUpdateInPlaceRendersAsAFreshContext) {
   HostArrays host;
   DeviceMesh device(host);

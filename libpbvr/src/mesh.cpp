@@ -194,5 +194,13 @@ MeshCheck analyzeMesh(const TetMeshView& mesh, std::string_view fieldName,
   return check;
 }
 
+Vec3 floatOrigin(const Bounds& bounds) {
+  constexpr double kFarFromTheOrigin = 16.0;  // radii
+  const Vec3 centre = bounds.center();
+  const double far = std::max({std::abs(centre[0]), std::abs(centre[1]), std::abs(centre[2])});
+  if (far > kFarFromTheOrigin * std::max(bounds.radius(), 1e-300)) return centre;
+  return {0.0, 0.0, 0.0};
+}
+
 }  // namespace detail
 }  // namespace pbvr

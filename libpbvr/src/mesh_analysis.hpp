@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pbvr/camera.hpp"
 #include "pbvr/mesh.hpp"
 
 namespace pbvr::detail {
@@ -20,5 +21,12 @@ void checkField(const FieldView& field, std::int64_t points);
 
 MeshCheck analyzeMesh(const TetMeshView& mesh, std::string_view fieldName,
                       std::vector<double>* volumes);
+
+/// What a scene's float points are relative to (Scene::origin()), host or
+/// device: (0, 0, 0), or the centre of `bounds` (the whole mesh's) when it
+/// lies more than 16 of its radii from the origin. Far from the origin
+/// against its size a mesh loses its shape in float (a unit box at 1e7 has
+/// 1-unit steps) and the projection cancels digits.
+Vec3 floatOrigin(const Bounds& bounds);
 
 }  // namespace pbvr::detail

@@ -16,9 +16,6 @@ namespace {
 
 std::atomic<std::uint64_t> nextSceneId{1};
 
-// A centre more than this many radii from the origin: stored relative to it.
-constexpr double kFarFromTheOrigin = 16.0;
-
 // Float32, packed and aligned: what the backends read.
 bool readableInPlace(const ArrayView& array) {
   return array.type == ValueType::Float32 &&
@@ -26,8 +23,6 @@ bool readableInPlace(const ArrayView& array) {
          reinterpret_cast<std::uintptr_t>(array.data) % alignof(float) == 0;
 }
 
-// `array` as float: in place (Borrow and readable) or converted into `own`.
-// Returns the bytes written.
 // `array` - shift as float: in place (Borrow, readable, no shift) or
 // converted into `own`. Returns the bytes written.
 std::int64_t floats(const ArrayView& array, SceneArrays arrays, double shift,
@@ -111,17 +106,11 @@ void Scene::takeMesh(const TetMeshView& mesh, std::string_view fieldName, SceneA
         built->bounds = {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
         built->domainBounds = built->bounds;
         if (subdomain != nullptr) takeSubdomain(*subdomain, mesh.tets.cellCount, *built);
-        // Far from the origin against its size, a mesh loses its shape in
-        // float (a unit box at 1e7 has 1-unit steps) and the projection
-        // cancels digits: such a mesh is stored relative to its centre, in
+        // A mesh far from the origin is stored relative to its centre, in
         // double, and the renderers move the camera by the same amount.
         // From the whole mesh's bounds: a subdomain gets the whole mesh's
         // origin, so its float points are the whole mesh's, bit for bit.
-        const Vec3 centre = built->domainBounds.center();
-        const double far =
-            std::max({std::abs(centre[0]), std::abs(centre[1]), std::abs(centre[2])});
-        if (far > kFarFromTheOrigin * std::max(built->domainBounds.radius(), 1e-300))
-          built->origin = centre;
+        built->origin = detail::floatOrigin(built->domainBounds);
         bytesConverted_ += floats(mesh.points.x, arrays, built->origin[0], built->px, built->ownX);
         bytesConverted_ += floats(mesh.points.y, arrays, built->origin[1], built->py, built->ownY);
         bytesConverted_ += floats(mesh.points.z, arrays, built->origin[2], built->pz, built->ownZ);

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
@@ -56,15 +57,43 @@ __device__ bool fitsFloat(double v) {
   return isfinite(v) && fabs(v) <= 3.4028234663852886e38;
 }
 
-/// values -> float (out may be null: check only); the first point that does
-/// not fit float goes to *firstBad.
-__global__ void floatsKernel(DeviceValues in, std::int64_t n, float* out,
-                             unsigned long long* firstBad) {
+/// A float as an unsigned key of the same order (for atomicMin/Max).
+__device__ unsigned long long orderedKey(float f) {
+  const unsigned u = __float_as_uint(f);
+  return (u & 0x80000000u) != 0 ? ~u : (u | 0x80000000u);
+}
+float fromOrderedKey(unsigned long long key) {
+  const auto k = static_cast<unsigned>(key);
+  const unsigned u = (k & 0x80000000u) != 0 ? (k & 0x7fffffffu) : ~k;
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+
+/// values - shift -> float (out may be null: check only) and the floats' range, in
+/// one pass: words[0] gets the first point that does not fit float, words[1]
+/// the smallest value's orderedKey, words[2] the complement of the largest's
+/// (all three start at ~0, one memset). A warp reduces before its atomics.
+__global__ void floatsKernel(DeviceValues in, std::int64_t n, double shift, float* out,
+                             unsigned long long* words) {
   const std::int64_t i = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i >= n) return;
-  const double v = in.at(i);
-  if (!fitsFloat(v)) atomicMin(firstBad, static_cast<unsigned long long>(i));
-  if (out != nullptr) out[i] = static_cast<float>(v);
+  unsigned long long lo = kNone, notHi = kNone;
+  if (i < n) {
+    const double v = in.at(i) - shift;
+    if (!fitsFloat(v)) atomicMin(&words[0], static_cast<unsigned long long>(i));
+    const float f = static_cast<float>(v);
+    if (out != nullptr) out[i] = f;
+    lo = orderedKey(f);
+    notHi = ~lo;
+  }
+  for (int offset = 16; offset > 0; offset /= 2) {  // every lane is here: full warps
+    lo = min(lo, __shfl_down_sync(0xffffffffu, lo, offset));
+    notHi = min(notHi, __shfl_down_sync(0xffffffffu, notHi, offset));
+  }
+  if ((threadIdx.x & 31) == 0 && lo != kNone) {
+    atomicMin(&words[1], lo);
+    atomicMin(&words[2], notHi);
+  }
 }
 
 /// Indices in range (else the first bad cell to *firstBad); int64 -> int32
@@ -135,17 +164,6 @@ struct Range {
   float lo, hi;
 };
 
-struct ValueRange {
-  const float* values;
-  __device__ Range operator()(std::int64_t i) const { return {values[i], values[i]}; }
-};
-
-struct MergeRanges {
-  __device__ Range operator()(const Range& a, const Range& b) const {
-    return {fminf(a.lo, b.lo), fmaxf(a.hi, b.hi)};
-  }
-};
-
 // The Scene's own GPU memory (converted arrays, volumes).
 struct MeshStorage {
   DeviceBuffer<float> x, y, z;
@@ -189,13 +207,18 @@ double sum(const double* values, std::int64_t n) {
 
 std::atomic<std::uint64_t> nextDeviceId{1ull << 62};  // apart from the host Scenes' ids
 
-/// The field `values` as float in GPU memory: in place or into `storage`;
-/// throws for a value that does not fit float. Returns the bytes converted.
+/// `values` - `shift` as float in GPU memory: in place (no shift, a float
+/// layout the kernels read) or into `storage`; throws for a value that does
+/// not fit float. Returns the bytes converted; `range` (when not null) gets
+/// the floats' smallest and largest. `words`: 3 of scratch, words[0] the
+/// first bad point after a throw.
 std::int64_t deviceFloats(const ArrayView& values, const std::string& what,
                           DeviceBuffer<float>& storage, const float*& out,
-                          unsigned long long* firstBad, bool copy = false) {
+                          unsigned long long* words, bool copy = false, Range* range = nullptr,
+                          double shift = 0.0) {
+  if (shift != 0.0) copy = true;
   const std::int64_t n = values.count;
-  PBVR_CUDA_CHECK(cudaMemset(firstBad, 0xff, sizeof(unsigned long long)));
+  PBVR_CUDA_CHECK(cudaMemset(words, 0xff, 3 * sizeof(unsigned long long)));
   std::int64_t converted = 0;
   float* target = nullptr;
   if (readableInPlace(values) && !copy) {
@@ -206,11 +229,13 @@ std::int64_t deviceFloats(const ArrayView& values, const std::string& what,
     out = target;
     converted = n * static_cast<std::int64_t>(sizeof(float));
   }
-  floatsKernel<<<blocksFor(n), kBlock>>>(valuesOf(values), n, target, firstBad);
+  floatsKernel<<<blocksFor(n), kBlock>>>(valuesOf(values), n, shift, target, words);
   PBVR_CUDA_CHECK(cudaGetLastError());
-  const unsigned long long bad = download(firstBad);
-  if (bad != kNone)
-    throw InvalidMeshError(what + " is not finite in float at point " + std::to_string(bad));
+  unsigned long long result[3];
+  PBVR_CUDA_CHECK(cudaMemcpy(result, words, sizeof result, cudaMemcpyDeviceToHost));
+  if (result[0] != kNone)
+    throw InvalidMeshError(what + " is not finite in float at point " + std::to_string(result[0]));
+  if (range != nullptr) *range = {fromOrderedKey(result[1]), fromOrderedKey(~result[2])};
   return converted;
 }
 
@@ -241,12 +266,24 @@ Scene DeviceSceneBuilder::mesh(const PointsView& points, const TetsView& tets) {
   mesh->cellCount = cells;
   mesh->onDevice = true;
   std::int64_t converted = 0;
+  // The bounds from the solver's own values (in double), before conversion:
+  // a mesh far from the origin against its size is converted relative to
+  // its centre, as a host Scene is (Scene::origin()), so that doubles at 1e7
+  // or 1e15 keep their shape in float.
+  const double inf = std::numeric_limits<double>::infinity();
+  const Box box = reduce(thrust::make_transform_iterator(
+                             thrust::counting_iterator<std::int64_t>(0),
+                             PointBox{valuesOf(points.x), valuesOf(points.y), valuesOf(points.z)}),
+                         n, MergeBoxes{}, Box{{inf, inf, inf}, {-inf, -inf, -inf}});
+  mesh->bounds = {{box.lo[0], box.lo[1], box.lo[2]}, {box.hi[0], box.hi[1], box.hi[2]}};
+  mesh->origin = floatOrigin(mesh->bounds);
   const float* axes[3] = {};
   const ArrayView* views[3] = {&points.x, &points.y, &points.z};
   DeviceBuffer<float>* owned[3] = {&storage->x, &storage->y, &storage->z};
   for (int k = 0; k < 3; ++k) {
     try {
-      converted += deviceFloats(*views[k], "x", *owned[k], axes[k], scratch.data());
+      converted += deviceFloats(*views[k], "x", *owned[k], axes[k], scratch.data(), false, nullptr,
+                                mesh->origin[k]);
     } catch (const InvalidMeshError&) {
       const unsigned long long bad = download(scratch.data());
       throw InvalidMeshError("point " + std::to_string(bad) +
@@ -287,12 +324,6 @@ Scene DeviceSceneBuilder::mesh(const PointsView& points, const TetsView& tets) {
   if (!(mesh->totalVolume > 0.0)) throw InvalidMeshError("every cell of the mesh is degenerate");
   mesh->deviceVolume = storage->volume.data();
 
-  const double inf = std::numeric_limits<double>::infinity();
-  const Box box = reduce(thrust::make_transform_iterator(
-                             thrust::counting_iterator<std::int64_t>(0),
-                             PointBox{valuesOf(points.x), valuesOf(points.y), valuesOf(points.z)}),
-                         n, MergeBoxes{}, Box{{inf, inf, inf}, {-inf, -inf, -inf}});
-  mesh->bounds = {{box.lo[0], box.lo[1], box.lo[2]}, {box.hi[0], box.hi[1], box.hi[2]}};
   mesh->id = nextDeviceId.fetch_add(1);
   mesh->deviceStorage = storage;
   scene.mesh_ = std::move(mesh);
@@ -307,19 +338,17 @@ Scene DeviceSceneBuilder::withField(const Scene& mesh, const FieldView& field, b
   checkArray(field.values, "field '" + field.name + "'", mesh.pointCount());
   auto storage = std::make_shared<FieldStorage>();
   DeviceBuffer<unsigned long long> scratch;
-  scratch.reserve(1);
+  scratch.reserve(3);
   const float* values = nullptr;
   Scene scene;
   scene.mesh_ = mesh.mesh_;
+  // Validation, conversion and range in one pass and one download.
+  Range range{};
   scene.bytesConverted_ = deviceFloats(field.values, "field '" + field.name + "'", storage->values,
-                                       values, scratch.data(), copy);
+                                       values, scratch.data(), copy, &range);
   auto built = std::make_shared<Scene::Field>();
   built->name = field.name;
   built->values = {values, static_cast<std::size_t>(mesh.pointCount())};
-  const float finf = std::numeric_limits<float>::infinity();
-  const Range range = reduce(thrust::make_transform_iterator(
-                                 thrust::counting_iterator<std::int64_t>(0), ValueRange{values}),
-                             mesh.pointCount(), MergeRanges{}, Range{finf, -finf});
   built->min = range.lo;
   built->max = range.hi;
   built->deviceStorage = storage;
