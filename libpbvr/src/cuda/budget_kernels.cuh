@@ -12,8 +12,28 @@
 
 namespace pbvr::detail {
 
+/// The warp's 128-bit sums added into sum[0] (high word) and sum[1] (low
+/// word) by its first lane: integer addition, so the total is the same in any
+/// order, and a warp makes 2 atomics where each thread made 2 (a frame after
+/// a field update spent 0.23 ms of its 0.29 ms budget stage on 584k cells'
+/// atomics on one address, H200).
+__device__ void addWarpSum128(Sum128 local, unsigned long long* sum) {
+  for (int offset = 16; offset > 0; offset /= 2) {
+    const std::uint64_t lo = __shfl_down_sync(0xffffffffu, local.lo, offset);
+    const std::uint64_t hi = __shfl_down_sync(0xffffffffu, local.hi, offset);
+    local.add(Sum128{hi, lo});
+  }
+  if ((threadIdx.x & 31) != 0) return;
+  if (local.lo != 0) {
+    const unsigned long long before = atomicAdd(&sum[1], local.lo);
+    if (before + local.lo < before) atomicAdd(&sum[0], 1ull);
+  }
+  if (local.hi != 0) atomicAdd(&sum[0], local.hi);
+}
+
 /// First pass: each cell's bound, and the exact fixed-point sum of the cell
-/// means (sum[0] = high word, sum[1] = low word).
+/// means (sum[0] = high word, sum[1] = low word). Every thread of the grid
+/// reaches the warp's sum (no early exit).
 __global__ void boundKernel(SceneView scene, ParticleFrame frame, const double* volume,
                             double candidatesPerBoundVolume, double* bound,
                             unsigned long long* sum) {
@@ -24,11 +44,7 @@ __global__ void boundKernel(SceneView scene, ParticleFrame frame, const double* 
     bound[c] = b;
     local.add(fixedMean(cellMean(volume[c], b, candidatesPerBoundVolume)));
   }
-  if (local.lo != 0) {
-    const unsigned long long before = atomicAdd(&sum[1], local.lo);
-    if (before + local.lo < before) atomicAdd(&sum[0], 1ull);
-  }
-  if (local.hi != 0) atomicAdd(&sum[0], local.hi);
+  addWarpSum128(local, sum);
 }
 
 /// Cells with candidates in expectation ("live" cells), for cub::DeviceSelect:
