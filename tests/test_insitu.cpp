@@ -415,8 +415,9 @@ TEST_P(InSitu, AShareBudgetSkipsFramesItsFewestParticlesCannotAfford) {
   context.setSettings(settings);
   context.shareMesh(solver.pointsView(), solver.tetsView());
   context.shareField("density", ArrayView::of(solver.density.data(), solver.points()));
-  // The fastest of 5 frames: a loaded machine only makes later frames slower,
-  // which makes them skip more, not less.
+  // The fastest of 5 frames, so that one slow warm-up frame does not make
+  // the steps long (later frames may still run faster than these: see the
+  // skip ratio below).
   double frameMs = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 5; ++i) {
     context.render();
