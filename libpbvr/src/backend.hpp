@@ -118,6 +118,8 @@ enum class PointerMemory { Host, Device };
 PointerMemory pointerMemory(const void* pointer, int* device = nullptr);
 /// The calling thread's current CUDA device (0 without CUDA).
 int currentCudaDevice();
+/// cudaSetDevice (CudaError on failure); never called without a device.
+void setCudaDevice(int device);
 /// Copies `count` pixels from GPU memory (throws BackendUnavailableError without CUDA).
 void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host);
 

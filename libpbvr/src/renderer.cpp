@@ -50,6 +50,16 @@ bool cudaCompiledIn() {
 bool cudaAvailable() {
   return cudaCompiledIn() && detail::cudaDeviceCount() > 0;
 }
+int cudaDeviceCount() {
+  return detail::cudaDeviceCount();
+}
+void useCudaDevice(int device) {
+  const int count = detail::cudaDeviceCount();
+  if (device < 0 || device >= count)
+    throw InvalidArgumentError("CUDA device " + std::to_string(device) + " does not exist (" +
+                               std::to_string(count) + " present)");
+  detail::setCudaDevice(device);
+}
 
 Image hostImage(const Frame& frame) {
   if (frame.devicePixels == nullptr) return frame.image;

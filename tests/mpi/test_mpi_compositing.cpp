@@ -1,11 +1,10 @@
 // pbvr MPI tests (run under mpirun by CTest, tests/mpi/CMakeLists.txt): the
 // composited image of a mesh cut into ranks' parts is bit-identical to the
-// single-process image of the whole mesh, for contiguous, random and METIS
-// partitions, both density models, dense and sparse compositing, row bands
-// gathered on rank 0 and display-wall tiles, progressive runs, the Gaussian
-// with depth enhancement and pre-classification, and messages split into
-// chunks. Every rank checks its own pixels against its crop of the
-// single-process image, which it renders itself.
+// single-process image of the whole mesh, for contiguous, random, recursive
+// coordinate bisection and METIS partitions, both density models, dense and sparse compositing, row
+// bands gathered on rank 0 and display-wall tiles, progressive runs, the Gaussian with depth
+// enhancement and pre-classification, and messages split into chunks. Every rank checks its own
+// pixels against its crop of the single-process image, which it renders itself.
 #include <mpi.h>
 
 #include <cmath>
@@ -15,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "partition.hpp"
 #include "pbvr/mesh_generators.hpp"
+#include "pbvr/mesh_partition.hpp"
 #include "pbvr/mpi.hpp"
 #include "pbvr/pbvr.hpp"
 
@@ -24,6 +23,7 @@ namespace pbvr::mpitest {
 namespace {
 
 using mpi::DisplayLayout;
+using mpi::Partition;
 
 constexpr int kWidth = 64, kHeight = 48;
 
@@ -119,17 +119,16 @@ void run(Checks& checks, int rank, int ranks) {
   mpi::DistributedRenderer distributed(MPI_COMM_WORLD, BackendKind::Cpu);
   const DisplayLayout rows = DisplayLayout::rowBands(kWidth, kHeight, ranks);
   const DisplayLayout wall = wallFor(ranks);
-  for (Partition partition : {Partition::Contiguous, Partition::Random, Partition::Metis}) {
-    std::vector<int> owner;
-    if (rank == 0) owner = partitionCells(mesh, ranks, partition);
-    owner.resize(static_cast<std::size_t>(mesh.cellCount()));
-    MPI_Bcast(owner.data(), static_cast<int>(owner.size()), MPI_INT, 0, MPI_COMM_WORLD);
+  for (Partition partition :
+       {Partition::Contiguous, Partition::Random, Partition::Rcb, Partition::Metis}) {
+    const std::vector<int> owner = mpi::partitionOnRoot(MPI_COMM_WORLD, mesh, partition);
     std::vector<std::int64_t> ids;
-    const TetMesh part = extractPart(mesh, owner, rank, ids);
+    const TetMesh part = mpi::extractPart(mesh, owner, rank, ids);
     const Bounds bounds = mpi::reduceBounds(MPI_COMM_WORLD, mpi::pointBounds(part.view().points));
     const Scene mine(part.view(), "radial", Subdomain{ids, 0, bounds});
-    const std::string where = std::string(partitionName(partition)) + ", " + std::to_string(ranks) +
-                              " ranks, " + std::to_string(ids.size()) + " cells here";
+    const std::string where = std::string(mpi::partitionName(partition)) + ", " +
+                              std::to_string(ranks) + " ranks, " + std::to_string(ids.size()) +
+                              " cells here";
 
     for (std::size_t k = 0; k < all.size(); ++k) {
       const Case& c = all[k];
@@ -155,11 +154,23 @@ void run(Checks& checks, int rank, int ranks) {
     }
   }
 
+  // RCB gives each part its share of the cells (to a cell per level of
+  // bisection) and cuts the same way every time.
+  const std::vector<int> rcb = mpi::partitionCells(mesh, ranks, Partition::Rcb);
+  std::vector<std::int64_t> sizes(static_cast<std::size_t>(ranks), 0);
+  for (int owner : rcb) ++sizes[static_cast<std::size_t>(owner)];
+  for (int r = 0; r < ranks; ++r)
+    checks.expect(std::abs(static_cast<double>(sizes[static_cast<std::size_t>(r)]) -
+                           static_cast<double>(mesh.cellCount()) / ranks) <= 3.0,
+                  "rcb part " + std::to_string(r) + " has " +
+                      std::to_string(sizes[static_cast<std::size_t>(r)]) + " cells");
+  checks.expect(rcb == mpi::partitionCells(mesh, ranks, Partition::Rcb), "rcb is deterministic");
+
   // Messages split into chunks of 1000 elements, as a frame past 2^31 keys
   // would be split into chunks of 2^30 (contiguous parts, paper mode).
   std::vector<std::int64_t> ids;
-  const std::vector<int> owner = partitionCells(mesh, ranks, Partition::Contiguous);
-  const TetMesh part = extractPart(mesh, owner, rank, ids);
+  const std::vector<int> owner = mpi::partitionCells(mesh, ranks, Partition::Contiguous);
+  const TetMesh part = mpi::extractPart(mesh, owner, rank, ids);
   const Bounds bounds = mpi::reduceBounds(MPI_COMM_WORLD, mpi::pointBounds(part.view().points));
   const Scene mine(part.view(), "radial", Subdomain{ids, 0, bounds});
   distributed.setMaxMessageElements(1000);

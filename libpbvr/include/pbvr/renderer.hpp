@@ -30,6 +30,13 @@ std::string_view backendName(BackendKind kind);
 bool cudaCompiledIn();
 /// True when the CUDA backend was compiled in and a CUDA device is present.
 bool cudaAvailable();
+/// The CUDA devices this process sees (0 without CUDA or a device).
+int cudaDeviceCount();
+/// Makes `device` (0 .. cudaDeviceCount() - 1) the calling thread's CUDA
+/// device: Renderers constructed after it, on this thread, render there (an
+/// MPI rank takes its node-local rank modulo the count). InvalidArgumentError
+/// for a device that does not exist.
+void useCudaDevice(int device);
 
 struct Frame {
   Image image;

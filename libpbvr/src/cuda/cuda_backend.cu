@@ -732,6 +732,10 @@ int currentCudaDevice() {
   return device;
 }
 
+void setCudaDevice(int device) {
+  PBVR_CUDA_CHECK(cudaSetDevice(device));
+}
+
 void copyFromDevice(const Rgba* device, std::size_t count, Rgba* host) {
   PBVR_CUDA_CHECK(cudaMemcpy(host, device, count * sizeof(Rgba), cudaMemcpyDeviceToHost));
 }

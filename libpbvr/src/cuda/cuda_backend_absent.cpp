@@ -16,6 +16,10 @@ int currentCudaDevice() {
   return 0;
 }
 
+void setCudaDevice(int) {
+  throw BackendUnavailableError("this pbvr was built without CUDA: there is no device to use");
+}
+
 void copyFromDevice(const Rgba*, std::size_t, Rgba*) {
   throw BackendUnavailableError("this pbvr was built without CUDA: there is no device image");
 }

@@ -3,10 +3,13 @@
 add_library(pbvr_mpi STATIC
   binary_swap_compositor.cpp
   dense_compositor.cpp
+  distributed_progressive.cpp
   display_layout.cpp
   distributed_renderer.cpp
   domain_reduction.cpp
+  mesh_partition.cpp
   mpi_call.cpp
+  partition_on_root.cpp
   sparse_compositor.cpp
 )
 add_library(pbvr::mpi ALIAS pbvr_mpi)
@@ -15,3 +18,13 @@ target_compile_features(pbvr_mpi PUBLIC cxx_std_20)
 target_compile_options(pbvr_mpi PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 target_link_libraries(pbvr_mpi PUBLIC pbvr MPI::MPI_CXX)
+
+# METIS (optional): pbvr::mpi::Partition::Metis; recursive coordinate
+# bisection is there either way.
+find_path(METIS_INCLUDE_DIR metis.h)
+find_library(METIS_LIBRARY metis)
+if(METIS_INCLUDE_DIR AND METIS_LIBRARY)
+  target_include_directories(pbvr_mpi PRIVATE ${METIS_INCLUDE_DIR})
+  target_compile_definitions(pbvr_mpi PRIVATE PBVR_HAVE_METIS)
+  target_link_libraries(pbvr_mpi PRIVATE ${METIS_LIBRARY})
+endif()

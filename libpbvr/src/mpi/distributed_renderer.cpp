@@ -56,10 +56,26 @@ void crop(const Image& image, int dx, int dy, int width, int height, Image& out)
                 width, out.pixels.begin() + static_cast<std::ptrdiff_t>(y) * width);
 }
 
+/// Collective: unless `kind` is Cpu, makes device (rank on this node) %
+/// (devices) current, so that the ranks of a node spread over its GPUs.
+BackendKind onNodeLocalDevice(MPI_Comm comm, BackendKind kind) {
+  if (kind == BackendKind::Cpu) return kind;
+  MPI_Comm node = MPI_COMM_NULL;
+  detail::check(MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node),
+                "MPI_Comm_split_type");
+  int local = 0;
+  const int result = MPI_Comm_rank(node, &local);
+  MPI_Comm_free(&node);
+  detail::check(result, "MPI_Comm_rank");
+  const int devices = cudaDeviceCount();
+  if (devices > 0) useCudaDevice(local % devices);
+  return kind;
+}
+
 }  // namespace
 
 DistributedRenderer::DistributedRenderer(MPI_Comm comm, BackendKind kind)
-    : renderer_(kind),
+    : renderer_(onNodeLocalDevice(comm, kind)),
       buffers_(std::make_unique<detail::CompositeBuffers>()),
       chunk_(detail::kMaxChunk) {
   detail::check(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
@@ -179,35 +195,6 @@ const Image& DistributedRenderer::render(const Scene& scene, const TransferFunct
                                          const DisplayLayout& layout, Compositing compositing) {
   stats_ = CompositeStats{};
   frame(scene, tf, camera, settings, layout, compositing, stats_);
-  return image_;
-}
-
-const Image& DistributedRenderer::renderProgressive(const Scene& scene, const TransferFunction& tf,
-                                                    const Camera& camera,
-                                                    const RenderSettings& settings,
-                                                    const DisplayLayout& layout, int frames,
-                                                    Compositing compositing) {
-  if (frames < 1) throw InvalidArgumentError("a progressive run needs at least one frame");
-  stats_ = CompositeStats{};
-  // Summed as ProgressiveRenderer sums (src/progressive.cpp), in double, in
-  // frame order, so that the mean has its bits.
-  for (int k = 0; k < frames; ++k) {
-    RenderSettings frameSettings = settings;
-    frameSettings.seed = settings.seed + static_cast<std::uint64_t>(k);
-    frame(scene, tf, camera, frameSettings, layout, compositing, stats_);
-    if (k == 0) sum_.assign(4 * image_.pixels.size(), 0.0);
-    for (std::size_t i = 0; i < image_.pixels.size(); ++i) {
-      const Rgba& p = image_.pixels[i];
-      const double value[4] = {p.r, p.g, p.b, p.a};
-      for (int c = 0; c < 4; ++c) sum_[4 * i + c] += value[c];
-    }
-  }
-  const double inverse = 1.0 / frames;
-  for (std::size_t i = 0; i < image_.pixels.size(); ++i)
-    image_.pixels[i] = {static_cast<float>(sum_[4 * i] * inverse),
-                        static_cast<float>(sum_[4 * i + 1] * inverse),
-                        static_cast<float>(sum_[4 * i + 2] * inverse),
-                        static_cast<float>(sum_[4 * i + 3] * inverse)};
   return image_;
 }
 

@@ -30,6 +30,8 @@
 #include "pbvr/image.hpp"
 #include "pbvr/keys.hpp"
 #include "pbvr/mesh.hpp"
+#include "pbvr/mesh_partition.hpp"
+#include "pbvr/progressive.hpp"
 #include "pbvr/render_settings.hpp"
 #include "pbvr/renderer.hpp"
 #include "pbvr/scene.hpp"
@@ -102,10 +104,18 @@ Bounds reduceBounds(MPI_Comm comm, const Bounds& local);
 /// The bounds of a view's points.
 Bounds pointBounds(const PointsView& points);
 
+/// Collective: `root` cuts its `mesh` into one part per rank
+/// (partitionCells) and every rank receives the owners. A failure on the root
+/// (METIS absent, say) throws InvalidArgumentError on every rank.
+std::vector<int> partitionOnRoot(MPI_Comm comm, const TetMesh& mesh, Partition partition,
+                                 int root = 0);
+
 class DistributedRenderer {
  public:
   /// Works on a duplicate of `comm` (its messages never meet the caller's);
-  /// collective. `kind`: each rank's backend (pbvr::Renderer).
+  /// collective. `kind`: each rank's backend (pbvr::Renderer); unless it is
+  /// Cpu, a rank with CUDA devices renders on device (node-local rank) %
+  /// (device count) (useCudaDevice, before its Renderer is made).
   explicit DistributedRenderer(MPI_Comm comm, BackendKind kind = BackendKind::Auto);
   ~DistributedRenderer();
   DistributedRenderer(const DistributedRenderer&) = delete;
@@ -129,6 +139,19 @@ class DistributedRenderer {
                                  const Camera& camera, const RenderSettings& settings,
                                  const DisplayLayout& layout, int frames,
                                  Compositing compositing = Compositing::Auto);
+
+  /// Frames with seeds settings.seed + k until `rule` stops them, as
+  /// ProgressiveRenderer::renderUntil: the estimated RMSE is summed over
+  /// every rank's pixels and the elapsed time is the slowest rank's, so every
+  /// rank stops after the same frame. The mean of n frames has the bits of
+  /// ProgressiveRenderer's after n frames; the estimate's sum runs in another
+  /// order (by rank), so a run stopped by the target error may, where the
+  /// estimate lands within rounding of the target, stop one frame apart from
+  /// the single process's (lastStats().frame: the count and the estimate).
+  const Image& renderUntil(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                           const RenderSettings& settings, const DisplayLayout& layout,
+                           const StopRule& rule, StopReason* reason = nullptr,
+                           Compositing compositing = Compositing::Auto);
 
   /// The regions' images (each rank's `own`) assembled into the whole image
   /// on `root` (other ranks get an empty image).
@@ -155,7 +178,7 @@ class DistributedRenderer {
   std::vector<std::uint64_t> ownKeys_;  // the own region's (with margin) composited keys
   std::uint64_t chunk_;
   Image image_, marginImage_;
-  std::vector<double> sum_;  // renderProgressive's running sums
+  std::vector<double> sum_, m2_;  // renderUntil's running sums and squared deviations
   CompositeStats stats_;
 };
 
