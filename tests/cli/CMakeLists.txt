@@ -55,7 +55,8 @@ set(_cli_options
     --no-stage-times
     --size --background --seed --backend --threads
     --azimuth --elevation --distance --eye --target --up --fov --orthographic --near --far
-    --density --unit-distance --frames --target-error --time-budget --reference --reference-rays)
+    --density --unit-distance --frames --target-error --time-budget --reference --reference-rays
+    --tiles --tile-size --mullion --overview --partition --compositing)
 # ctest passes no list through one argument, so the list travels '|'-separated.
 string(REPLACE ";" "|" _cli_options_joined "${_cli_options}")
 add_test(NAME cli.help
@@ -157,6 +158,11 @@ set_tests_properties(cli.render_time_budget PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"stopped_by\":\"time_budget\"")
 pbvr_cli_check_image(cli.render_target_error ${_cli_dir}/target.png 32 24)
 pbvr_cli_check_image(cli.render_reference ${_cli_dir}/reference.pfm 32 24)
+# A display wall in one process: each tile is the crop of the whole wall.
+add_test(NAME cli.wall_tiles
+         COMMAND ${CMAKE_COMMAND} -DEXE=${_cli_exe} -DCHECK=$<TARGET_FILE:pbvr_check_image>
+                 -DMESH=${_cli_spx} -DDIR=${_cli_dir}/wall -P ${CMAKE_CURRENT_SOURCE_DIR}/check_wall.cmake)
+
 # --info describes a mesh and renders nothing: no -o needed.
 add_test(NAME cli.info_spx COMMAND ${_cli_exe} --info ${_cli_spx})
 set_tests_properties(cli.info_spx PROPERTIES
@@ -198,6 +204,12 @@ pbvr_cli_error_test(camera 2 ${_cli_spx} ${_cli_out} --fov 200)
 pbvr_cli_error_test(near_far 2 ${_cli_spx} ${_cli_out} --near 5 --far 1)
 pbvr_cli_error_test(unknown_field 2 ${_cli_spx} ${_cli_out} --field nosuchfield)
 pbvr_cli_error_test(unknown_tf 2 ${_cli_spx} ${_cli_out} --tf nosuchpreset)
+pbvr_cli_error_test(tiles_without_index 2 ${_cli_spx} ${_cli_out} --tiles 2x2)
+pbvr_cli_error_test(tiles_zero 2 ${_cli_spx} -o ${_cli_dir}/e_%d.png --tiles 0x2)
+pbvr_cli_error_test(mullion_without_tiles 2 ${_cli_spx} ${_cli_out} --mullion 4)
+pbvr_cli_error_test(size_with_tile_size 2 ${_cli_spx} -o ${_cli_dir}/e_%d.png --size 8x8 --tiles 1x2
+                    --tile-size 8x8)
+pbvr_cli_error_test(partition 2 ${_cli_spx} ${_cli_out} --partition hilbert)
 pbvr_cli_error_test(opacity_with_tf_file 2
                     ${_cli_spx} ${_cli_out} --tf ${_cli_dir}/ramp.tf --opacity 0.5)
 pbvr_cli_error_test(malformed_tf 1 ${_cli_spx} ${_cli_out} --tf ${_cli_dir}/malformed.tf)

@@ -1,4 +1,7 @@
 // pbvr_check_image FILE WIDTH HEIGHT [R,G,B]: checks an image a CLI test wrote.
+// pbvr_check_image --crop PART WHOLE X Y: checks that PART is, value for
+// value, the crop of WHOLE at (X, Y) of PART's size (a display wall's tile
+// against the whole wall rendered at once).
 //
 // Passes (exit 0) when FILE is a PNG (8-bit RGB or RGBA, any filters) or a PFM
 // (colour, either byte order) of WIDTH x HEIGHT with at least one pixel unlike
@@ -116,19 +119,58 @@ Decoded decodePfm(const Bytes& file) {
   if (file.size() != start + count * 4) throw std::runtime_error("PFM size does not match");
   const bool bigEndian = scale > 0.0;
   image.rgb.resize(count);
+  // PFM stores the bottom row first; Decoded's rows run from the top, as PNG's.
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3;
   for (std::size_t i = 0; i < count; ++i) {
     std::uint8_t b[4];
     for (int k = 0; k < 4; ++k) b[k] = file[start + i * 4 + (bigEndian ? 3 - k : k)];
-    std::memcpy(&image.rgb[i], b, 4);
+    const std::size_t y = i / row, flipped = (image.height - 1 - y) * row + i % row;
+    std::memcpy(&image.rgb[flipped], b, 4);
   }
   return image;
 }
 
 }  // namespace
 
+int checkCrop(const std::string& partPath, const std::string& wholePath, int x0, int y0) {
+  const auto decode = [](const std::string& path) {
+    const Bytes file = readFile(path);
+    const bool pfm = path.size() >= 4 && path.compare(path.size() - 4, 4, ".pfm") == 0;
+    return pfm ? decodePfm(file) : decodePng(file);
+  };
+  const Decoded part = decode(partPath), whole = decode(wholePath);
+  if (x0 < 0 || y0 < 0 || x0 + part.width > whole.width || y0 + part.height > whole.height) {
+    std::cerr << partPath << " (" << part.width << "x" << part.height << ") at " << x0 << "," << y0
+              << " is not inside " << wholePath << " (" << whole.width << "x" << whole.height
+              << ")\n";
+    return 1;
+  }
+  std::size_t differ = 0;
+  for (int y = 0; y < part.height; ++y)
+    for (int x = 0; x < part.width; ++x)
+      for (int k = 0; k < 3; ++k)
+        differ +=
+            part.rgb[3 * (static_cast<std::size_t>(y) * part.width + x) + k] !=
+                    whole.rgb[3 * (static_cast<std::size_t>(y + y0) * whole.width + x + x0) + k]
+                ? 1
+                : 0;
+  std::cout << partPath << ": " << differ << " of " << part.rgb.size() << " values differ from "
+            << wholePath << " at " << x0 << "," << y0 << '\n';
+  return differ == 0 ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 6 && std::string(argv[1]) == "--crop") {
+    try {
+      return checkCrop(argv[2], argv[3], std::stoi(argv[4]), std::stoi(argv[5]));
+    } catch (const std::exception& error) {
+      std::cerr << argv[2] << ": " << error.what() << '\n';
+      return 1;
+    }
+  }
   if (argc != 4 && argc != 5) {
-    std::cerr << "usage: pbvr_check_image FILE WIDTH HEIGHT [R,G,B]\n";
+    std::cerr << "usage: pbvr_check_image FILE WIDTH HEIGHT [R,G,B]\n"
+                 "       pbvr_check_image --crop PART WHOLE X Y\n";
     return 2;
   }
   try {

@@ -1,14 +1,33 @@
 # The MPI compositing tests: one program run under mpirun for 1, 2, 3, 4 and 8
 # ranks (oversubscribed on a small machine: each rank renders on one thread).
-find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
-find_library(METIS_LIBRARY metis REQUIRED)
-add_executable(pbvr_mpi_tests test_mpi_compositing.cpp partition.cpp)
-target_include_directories(pbvr_mpi_tests PRIVATE ${METIS_INCLUDE_DIR})
-target_link_libraries(pbvr_mpi_tests PRIVATE pbvr_mpi ${METIS_LIBRARY})
+# The METIS partition needs libpbvr/src/mpi built with METIS (libmetis-dev).
+if(NOT METIS_LIBRARY)
+  message(FATAL_ERROR "the MPI tests cut meshes with METIS: install libmetis-dev")
+endif()
+add_executable(pbvr_mpi_tests test_mpi_compositing.cpp)
+target_link_libraries(pbvr_mpi_tests PRIVATE pbvr_mpi)
 foreach(_ranks 1 2 3 4 8)
   add_test(NAME mpi.ranks${_ranks}
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_ranks} --oversubscribe
                    ${MPIEXEC_PREFLAGS} $<TARGET_FILE:pbvr_mpi_tests> ${MPIEXEC_POSTFLAGS})
   set_tests_properties(mpi.ranks${_ranks} PROPERTIES LABELS mpi TIMEOUT 120
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
+
+# pbvr-render under mpirun: the whole image and a 2x2 wall with mullions, on
+# 2 ranks (two tiles a rank: row bands gathered on rank 0) and 4 (a tile a
+# rank), each equal to the single process's crop; the stats' ranks and
+# cells_per_rank (tests/cli/check_wall.cmake).
+foreach(_case "2;rcb" "4;metis" "3;random")
+  list(GET _case 0 _ranks)
+  list(GET _case 1 _partition)
+  add_test(NAME mpi.render.ranks${_ranks}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:pbvr-render>
+                   -DCHECK=$<TARGET_FILE:pbvr_check_image> -DMESH=${PBVR_TEST_DATA_DIR}/spx.inp
+                   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/render${_ranks}
+                   "-DLAUNCH=${MPIEXEC_EXECUTABLE}|${MPIEXEC_NUMPROC_FLAG}|${_ranks}|--oversubscribe"
+                   -DRANKS=${_ranks} "-DEXTRA=--partition|${_partition}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/cli/check_wall.cmake)
+  set_tests_properties(mpi.render.ranks${_ranks} PROPERTIES LABELS mpi TIMEOUT 120
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()

@@ -103,3 +103,14 @@ TEST(StatsJson, NonFiniteNumbersAreNull) {
 }
 
 }  // namespace
+
+TEST(StatsJson, RanksAndCellsPerRankCloseADistributedFrame) {
+  const auto one = nlohmann::ordered_json::parse(pbvr::tools::statsJson(sampleStats()));
+  EXPECT_FALSE(one.contains("ranks"));
+  EXPECT_FALSE(one.contains("cells_per_rank"));
+  const auto json =
+      nlohmann::ordered_json::parse(pbvr::tools::statsJson(sampleStats(), {6000, 6936}));
+  EXPECT_EQ(json["ranks"], 2);
+  EXPECT_EQ(json["cells_per_rank"], nlohmann::ordered_json({6000, 6936}));
+  EXPECT_EQ(std::prev(json.end()).key(), "cells_per_rank");
+}

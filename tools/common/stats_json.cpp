@@ -17,7 +17,7 @@ nlohmann::ordered_json number(double value) {
 
 }  // namespace
 
-std::string statsJson(const FrameStats& stats) {
+std::string statsJson(const FrameStats& stats, const std::vector<std::int64_t>& cellsPerRank) {
   nlohmann::ordered_json json;
   json["backend"] = stats.backend;
   json["device"] = stats.device;
@@ -43,6 +43,10 @@ std::string statsJson(const FrameStats& stats) {
   nlohmann::ordered_json& ms = json["ms"] = nlohmann::ordered_json::object();
   for (const auto& [stage, milliseconds] : stats.stageMs) ms[stage] = number(milliseconds);
   json["total_ms"] = number(stats.totalMs);
+  if (!cellsPerRank.empty()) {
+    json["ranks"] = cellsPerRank.size();
+    json["cells_per_rank"] = cellsPerRank;
+  }
   // Invalid UTF-8 in a device name is replaced rather than thrown at.
   return json.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }

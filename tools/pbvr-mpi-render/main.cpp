@@ -1,9 +1,9 @@
-// pbvr-mpi-render: renders a mesh over MPI ranks (pbvr/mpi.hpp). Every rank
-// reads (or generates) the mesh and keeps its share of the cells, as a
-// solver's rank would hold its subdomain; the image is composited from the
-// ranks' keys and written by rank 0, or, with --wall, each tile by its owner.
-// --repeat N renders N frames and prints the median time of each stage (the
-// slowest rank's) for the compositing benchmark (docs/mpi.md).
+// pbvr-mpi-render: the compositing benchmark (docs/mpi.md). Every rank reads
+// (or generates, --box) the mesh and keeps its share of the cells, as a
+// solver's rank would hold its subdomain; --repeat N renders N frames and
+// prints the median time of each stage (the slowest rank's) and the keys a
+// rank sent; rank 0 writes the image. Rendering a mesh file, or a display
+// wall, under mpirun is pbvr-render's job (tools/pbvr-render/distributed_render.hpp).
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
@@ -13,44 +13,18 @@
 #include <vector>
 
 #include "pbvr/mesh_generators.hpp"
+#include "pbvr/mesh_partition.hpp"
 #include "pbvr/mpi.hpp"
 #include "pbvr/pbvr.hpp"
 
 namespace {
 
 struct Options {
-  std::string mesh, output = "pbvr-mpi.png", compositing = "auto", density = "paper", field, wall,
+  std::string mesh, output = "pbvr-mpi.png", compositing = "auto", density = "paper", field,
                     partition = "contiguous", tf = "rainbow";
   int box = 0, width = 512, height = 512, subpixel = 3, repeat = 1;
   double particles = 1e6, opacity = 0.5, unitDistance = 0.0;
 };
-
-/// The cells of `rank`: a block of consecutive cells, or every ranks-th cell
-/// (a scattered partition: every rank's keys cover the whole image).
-pbvr::TetMesh part(const pbvr::TetMesh& mesh, int rank, int ranks, bool scattered,
-                   std::vector<std::int64_t>& ids) {
-  pbvr::TetMesh out;
-  for (const auto& field : mesh.fields) out.fields.push_back({field.name, {}});
-  std::vector<std::int64_t> local(static_cast<std::size_t>(mesh.pointCount()), -1);
-  const std::int64_t cells = mesh.cellCount();
-  for (std::int64_t c = 0; c < cells; ++c) {
-    const bool mine = scattered ? c % ranks == rank : c * ranks / cells == rank;
-    if (!mine) continue;
-    ids.push_back(c);
-    for (int k = 0; k < 4; ++k) {
-      const std::int64_t p = mesh.tets[static_cast<std::size_t>(4 * c + k)];
-      if (local[static_cast<std::size_t>(p)] < 0) {
-        local[static_cast<std::size_t>(p)] = out.pointCount();
-        for (int d = 0; d < 3; ++d)
-          out.xyz.push_back(mesh.xyz[static_cast<std::size_t>(3 * p + d)]);
-        for (std::size_t f = 0; f < mesh.fields.size(); ++f)
-          out.fields[f].values.push_back(mesh.fields[f].values[static_cast<std::size_t>(p)]);
-      }
-      out.tets.push_back(local[static_cast<std::size_t>(p)]);
-    }
-  }
-  return out;
-}
 
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -66,8 +40,10 @@ int render(const Options& o, int rank, int ranks) {
   } else {
     mesh = pbvr::readMesh(o.mesh);
   }
+  const std::vector<int> owner =
+      pbvr::mpi::partitionOnRoot(MPI_COMM_WORLD, mesh, pbvr::mpi::parsePartition(o.partition));
   std::vector<std::int64_t> ids;
-  const pbvr::TetMesh mine = part(mesh, rank, ranks, o.partition == "scattered", ids);
+  const pbvr::TetMesh mine = pbvr::mpi::extractPart(mesh, owner, rank, ids);
   const pbvr::Bounds bounds =
       pbvr::mpi::reduceBounds(MPI_COMM_WORLD, pbvr::mpi::pointBounds(mine.view().points));
   const pbvr::Scene scene(mine.view(), o.field, pbvr::Subdomain{ids, 0, bounds});
@@ -86,13 +62,7 @@ int render(const Options& o, int rank, int ranks) {
     settings.density = pbvr::DensityModel::OpacityCorrect;
     settings.unitDistance = o.unitDistance > 0.0 ? o.unitDistance : bounds.radius() / 10.0;
   }
-  pbvr::mpi::DisplayLayout layout = pbvr::mpi::DisplayLayout::rowBands(o.width, o.height, ranks);
-  int columns = 0, rows = 0;
-  if (!o.wall.empty()) {
-    if (std::sscanf(o.wall.c_str(), "%dx%d", &columns, &rows) != 2)
-      throw pbvr::InvalidArgumentError("--wall takes COLUMNSxROWS, not " + o.wall);
-    layout = pbvr::mpi::DisplayLayout::wallTiles(o.width, o.height, columns, rows, ranks);
-  }
+  const pbvr::mpi::DisplayLayout layout = pbvr::mpi::DisplayLayout::rowBands(o.width, o.height, ranks);
   pbvr::mpi::DistributedRenderer renderer(MPI_COMM_WORLD);
   const pbvr::mpi::Compositing compositing = pbvr::mpi::parseCompositing(o.compositing);
   std::vector<double> keys, reduce, composite, superimpose, total;
@@ -124,15 +94,6 @@ int render(const Options& o, int rank, int ranks) {
         pbvr::mpi::compositingName(renderer.lastStats().used), o.compositing.c_str(), o.repeat,
         median(keys), median(reduce), median(composite), median(superimpose), median(total), most,
         tiles);
-  if (!o.wall.empty()) {
-    const pbvr::PixelRect& region = layout.regions[static_cast<std::size_t>(rank)];
-    if (region.width > 0) {
-      const std::string name = o.output + "." + std::to_string(region.x / (o.width / columns)) +
-                               "_" + std::to_string(region.y / (o.height / rows)) + ".png";
-      pbvr::writePng(name, own);
-    }
-    return 0;
-  }
   const pbvr::Image full = renderer.gather(own, layout);
   if (rank == 0) pbvr::writePng(o.output, full);
   return 0;
@@ -149,7 +110,7 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("mesh", o.mesh, "mesh file (.inp, .pbvm)");
   app.add_option("--box", o.box, "instead of a file: a generated graded box of N^3 cubes");
-  app.add_option("-o,--output", o.output, "PNG (with --wall: prefix of the tiles' PNGs)");
+  app.add_option("-o,--output", o.output, "PNG");
   app.add_option("--field", o.field, "field (default: the first)");
   app.add_option("--width", o.width);
   app.add_option("--height", o.height);
@@ -160,8 +121,8 @@ int main(int argc, char** argv) {
   app.add_option("--unit-distance", o.unitDistance);
   app.add_option("--compositing", o.compositing)
       ->check(CLI::IsMember({"auto", "dense", "sparse", "binary-swap"}));
-  app.add_option("--partition", o.partition)->check(CLI::IsMember({"contiguous", "scattered"}));
-  app.add_option("--wall", o.wall, "COLUMNSxROWS tiles, each written by its owner");
+  app.add_option("--partition", o.partition, "how the cells are cut into the ranks' parts")
+      ->check(CLI::IsMember({"contiguous", "scattered", "random", "rcb", "metis"}));
   app.add_option("--repeat", o.repeat, "frames to time");
   int code = 0;
   try {

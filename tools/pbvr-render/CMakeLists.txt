@@ -4,7 +4,8 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/tools/common ${PROJECT_BINARY_DIR}/tools/
 
 # The command line and what it resolves into (mesh, field, TF, range): a
 # library, so that pbvr-view reads meshes and resolves options as pbvr-render does.
-add_library(pbvr_render_input STATIC mesh_input.cpp options.cpp scene_input.cpp)
+add_library(pbvr_render_input STATIC camera_input.cpp display_wall.cpp mesh_input.cpp options.cpp
+                                     scene_input.cpp)
 target_include_directories(pbvr_render_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pbvr_render_input PUBLIC pbvr pbvr_tool_support)
 target_compile_options(pbvr_render_input PRIVATE -Wall -Wextra -Wpedantic)
@@ -15,6 +16,13 @@ else()
   target_sources(pbvr_render_input PRIVATE vtk_input_absent.cpp)
 endif()
 
-add_executable(pbvr-render main.cpp)
+# Under mpirun each rank renders a part of the mesh (distributed_render.hpp).
+add_executable(pbvr-render main.cpp image_output.cpp launcher_environment.cpp)
 target_link_libraries(pbvr-render PRIVATE pbvr_render_input)
+if(PBVR_WITH_MPI)
+  target_sources(pbvr-render PRIVATE distributed_render.cpp)
+  target_link_libraries(pbvr-render PRIVATE pbvr_mpi)
+else()
+  target_sources(pbvr-render PRIVATE distributed_render_absent.cpp)
+endif()
 target_compile_options(pbvr-render PRIVATE -Wall -Wextra -Wpedantic)

@@ -79,6 +79,21 @@ std::string numberText(Number value) {
   return std::string(buffer, result.ptr);
 }
 
+/// "AxB" with A, B whole numbers >= 1 (--size, --tiles, --tile-size).
+std::pair<int, int> parsePair(std::string_view option, std::string_view value,
+                              std::string_view expected) {
+  const std::vector<std::string_view> parts = split(value, 'x');
+  int a = 0, b = 0;
+  if (parts.size() != 2 || !parseWhole(parts[0], a) || !parseWhole(parts[1], b) || a < 1 || b < 1)
+    throwBadValue(option, value, expected);
+  return {a, b};
+}
+
+DisplayWall& wallOf(Options& o) {
+  if (!o.wall) o.wall = DisplayWall{};
+  return *o.wall;
+}
+
 void requireNonEmpty(std::string_view option, std::string_view value, std::string_view expected) {
   if (value.empty()) throwBadValue(option, value, expected);
 }
@@ -92,6 +107,8 @@ const std::vector<OptionSpec>& optionTable() {
     const std::string render = "Rendering";
     const std::string camera = "Camera (default: the whole mesh fills the image)";
     const std::string accuracy = "Density model, progressive frames and the exact reference";
+    const std::string wall =
+        "Display walls and MPI (under mpirun each rank renders a part of the mesh)";
     return std::vector<OptionSpec>{
         {io, "--output", "-o", "FILE",
          "image to write: PNG, or .pfm for lossless float RGB (required unless --info)",
@@ -326,6 +343,53 @@ const std::vector<OptionSpec>& optionTable() {
            o.referenceRays = parseIntegerInRange(option, value, 1, 64);
          }},
 
+        {wall, "--tiles", "", "ROWSxCOLS",
+         "render a display wall of ROWS x COLS tiles, each written to -o with %d replaced by "
+         "its index (row-major from the top left, from 0); under mpirun tile k is composited "
+         "and written by rank k % ranks (default: none, one image)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           const auto [rows, columns] = parsePair(option, value, "ROWSxCOLS, e.g. 2x2");
+           wallOf(o).rows = rows;
+           wallOf(o).columns = columns;
+         }},
+        {wall, "--tile-size", "", "WxH",
+         "with --tiles: each tile's size in pixels; the wall is COLS*W + (COLS-1)*mullion "
+         "wide (default: --size)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           const auto [width, height] = parsePair(option, value, "WxH, e.g. 960x540");
+           wallOf(o).tileWidth = width;
+           wallOf(o).tileHeight = height;
+         }},
+        {wall, "--mullion", "", "M",
+         "with --tiles: pixels between neighbouring tiles, hidden behind the bezels (default: 0)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           wallOf(o).mullion = parseIntegerInRange(option, value, 0, 100000);
+         }},
+        {wall, "--overview", "", "FILE",
+         "with --tiles: also write the whole wall, the tiles in place and the mullions black "
+         "(default: none)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           requireNonEmpty(option, value, "a file name");
+           o.overviewPath = value;
+         }},
+        {wall, "--partition", "", "NAME",
+         "under mpirun: how the mesh's cells are cut into the ranks' parts: metis, rcb "
+         "(recursive coordinate bisection), contiguous, scattered or random (default: metis "
+         "when built with it, else rcb)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           if (value != "metis" && value != "rcb" && value != "contiguous" &&
+               value != "scattered" && value != "random")
+             throwBadValue(option, value, "metis, rcb, contiguous, scattered or random");
+           o.partition = value;
+         }},
+        {wall, "--compositing", "", "NAME",
+         "under mpirun: auto, dense, sparse or binary-swap (docs/mpi.md) (default: auto)",
+         [](Options& o, std::string_view option, std::string_view value) {
+           if (value != "auto" && value != "dense" && value != "sparse" && value != "binary-swap")
+             throwBadValue(option, value, "auto, dense, sparse or binary-swap");
+           o.compositing = value;
+         }},
+
         {camera, "--azimuth", "", "DEG",
          "orbit angle about +y, from +z towards +x (default: " +
              numberText(defaultOptions.azimuthDegrees) + ")",
@@ -462,11 +526,44 @@ void checkCombinations(const Options& options, const std::vector<std::string_vie
     if (options.settings.classification != Classification::Post)
       throw UsageError("--reference integrates post-classification only");
   }
+  for (const std::string_view wallOption : {"--tile-size", "--mullion", "--overview"})
+    if (contains(seen, wallOption) && !contains(seen, "--tiles"))
+      throw UsageError(std::string(wallOption) + " applies to --tiles");
+  if (options.wall) {
+    const std::size_t at = options.outputPath.find("%d");
+    if (options.wall->tiles() > 1 &&
+        (at == std::string::npos || options.outputPath.find("%d", at + 2) != std::string::npos))
+      throw UsageError("-o needs one %d (the tile's index) for a wall of " +
+                       std::to_string(options.wall->tiles()) + " tiles, e.g. -o wall_%d.png");
+  }
   try {
     options.settings.validate();
   } catch (const InvalidArgumentError& error) {
     throw UsageError("bad rendering settings: "s + error.what());
   }
+}
+
+// --tiles: the rendered image is the whole wall (--tile-size defaults to --size).
+void layOutWall(Options& options, const std::vector<std::string_view>& seen) {
+  if (!options.wall) return;
+  DisplayWall& wall = *options.wall;
+  if (wall.tileWidth == 0) {
+    wall.tileWidth = options.settings.width;
+    wall.tileHeight = options.settings.height;
+  } else if (contains(seen, "--size")) {
+    throw UsageError(
+        "--size and --tile-size exclude each other: with --tiles the image is the wall");
+  }
+  constexpr std::int64_t kLargest = 1 << 20;
+  const std::int64_t width = static_cast<std::int64_t>(wall.columns) * wall.tileWidth +
+                             static_cast<std::int64_t>(wall.columns - 1) * wall.mullion;
+  const std::int64_t height = static_cast<std::int64_t>(wall.rows) * wall.tileHeight +
+                              static_cast<std::int64_t>(wall.rows - 1) * wall.mullion;
+  if (width > kLargest || height > kLargest)
+    throw UsageError("the wall of " + std::to_string(width) + "x" + std::to_string(height) +
+                     " pixels is larger than 1048576 on a side");
+  options.settings.width = static_cast<int>(width);
+  options.settings.height = static_cast<int>(height);
 }
 
 // Appends `words` wrapped to kHelpWidth columns, every line indented by `indent`.
@@ -538,6 +635,7 @@ Options parseOptions(int argc, const char* const* argv) {
   }
   if (options.settings.density == DensityModel::OpacityCorrect && !contains(seen, "--particles"))
     options.settings.particleBudget = kDefaultOpacityCap;
+  layOutWall(options, seen);
   checkCombinations(options, seen, commandLine.positionals());
   // A loop that stops on the error or the time: the frame count is its limit.
   if ((options.targetError > 0.0 || options.timeBudgetMs > 0.0) && !options.framesSet)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "display_wall.hpp"
 #include "pbvr/camera.hpp"
 #include "pbvr/render_settings.hpp"
 #include "pbvr/renderer.hpp"
@@ -80,6 +81,17 @@ struct Options {
   /// Reference: rays per pixel = referenceRays^2.
   int referenceRays = 4;
   bool unitDistanceSet = false;  // --unit-distance was given (needs --density opacity)
+
+  /// --tiles: a display wall; settings.width/height are then the whole
+  /// wall's, and outputPath holds "%d" (the tile index) when it has several tiles.
+  std::optional<DisplayWall> wall;
+  /// --overview: the assembled wall (tiles and black mullions), empty: none.
+  std::string overviewPath;
+  /// Under mpirun: how one mesh file is cut into the ranks' parts (a
+  /// pbvr::mpi::Partition name; empty: metis when built with it, else rcb),
+  /// and the compositing (a pbvr::mpi::Compositing name).
+  std::string partition;
+  std::string compositing = "auto";
 
   /// Where the stats JSON (tools::statsJson) goes: empty = nowhere, "-" = stdout.
   std::string statsPath;
