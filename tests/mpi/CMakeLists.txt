@@ -31,3 +31,19 @@ foreach(_case "2;rcb" "4;metis" "3;random")
   set_tests_properties(mpi.render.ranks${_ranks} PROPERTIES LABELS mpi TIMEOUT 120
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+
+# The in-situ C API over ranks (pbvr/pbvr_mpi.h), compiled as C99: each rank
+# shares its part, rank 0 compares the frame with a one-process context's.
+find_package(MPI REQUIRED COMPONENTS C)
+add_executable(test_insitu_mpi test_insitu_mpi.c)
+set_target_properties(test_insitu_mpi PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                 LINKER_LANGUAGE CXX)
+target_link_libraries(test_insitu_mpi PRIVATE pbvr_mpi MPI::MPI_C)
+foreach(_ranks 1 2 3 4)
+  add_test(NAME mpi.insitu_c.ranks${_ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_ranks} --oversubscribe
+                   $<TARGET_FILE:test_insitu_mpi>)
+  set_tests_properties(mpi.insitu_c.ranks${_ranks} PROPERTIES LABELS mpi TIMEOUT 120
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()

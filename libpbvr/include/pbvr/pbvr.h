@@ -59,7 +59,8 @@ typedef enum pbvr_status {
   PBVR_STATUS_UNSUPPORTED = 7,   /* valid, but not done by this version (the message says) */
   PBVR_STATUS_BACKEND_ERROR = 8, /* a CUDA call failed */
   PBVR_STATUS_INTERNAL_ERROR = 9,
-  PBVR_STATUS_NOT_READY = 10 /* pbvr_frame_query: the frame is still running */
+  PBVR_STATUS_NOT_READY = 10, /* pbvr_frame_query: the frame is still running */
+  PBVR_STATUS_MPI_ERROR = 11  /* pbvr/pbvr_mpi.h: an MPI call failed, or another rank's part did */
 } pbvr_status;
 
 typedef enum pbvr_backend {

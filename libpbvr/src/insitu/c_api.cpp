@@ -1,125 +1,31 @@
-// pbvr: the C API (pbvr/pbvr.h) over InSituContext.
-//
-// Handles are numbers from a counter that never repeats, looked up in a
-// registry: a destroyed or made-up handle is found missing, never
-// dereferenced. Every entry point catches everything: no exception crosses
-// into C or Fortran.
+// pbvr: the C API (pbvr/pbvr.h) over InSituContext (handles and errors:
+// c_api_support.hpp).
 #include "pbvr/pbvr.h"
 
 #include <cmath>
 #include <cstring>
-#include <exception>
 #include <memory>
-#include <mutex>
-#include <new>
 #include <string>
-#include <unordered_map>
 
-#include "pbvr/error.hpp"
+#include "c_api_support.hpp"
 #include "pbvr/image.hpp"
 #include "pbvr/insitu.hpp"
 
 namespace {
 
 using pbvr::InSituContext;
+using pbvr::capi::guarded;
+using pbvr::capi::nameOf;
+using pbvr::capi::require;
 
-struct Box {
-  std::unique_ptr<InSituContext> context;
-  std::string message;
-};
-
-std::mutex gRegistryMutex;
-std::unordered_map<pbvr_context, std::shared_ptr<Box>> gRegistry;
-pbvr_context gNextHandle = 1;
-// Messages about calls whose handle is not a live context.
-thread_local std::string tHandleMessage;
-
-std::shared_ptr<Box> find(pbvr_context ctx) {
-  std::lock_guard<std::mutex> lock(gRegistryMutex);
-  const auto it = gRegistry.find(ctx);
-  return it == gRegistry.end() ? nullptr : it->second;
+pbvr::capi::Registry<InSituContext>& registry() {
+  static pbvr::capi::Registry<InSituContext> contexts;
+  return contexts;
 }
 
-// Maps the library's errors (and anything else) to a status and a message.
-template <typename Work>
-pbvr_status guarded(std::string& message, Work&& work) {
-  try {
-    work();
-    message.clear();
-    return PBVR_STATUS_OK;
-  } catch (const pbvr::InvalidMeshError& e) {
-    message = e.what();
-    return PBVR_STATUS_INVALID_MESH;
-  } catch (const pbvr::InvalidArgumentError& e) {
-    message = e.what();
-    return PBVR_STATUS_INVALID_ARGUMENT;
-  } catch (const pbvr::BackendUnavailableError& e) {
-    message = e.what();
-    return PBVR_STATUS_BACKEND_UNAVAILABLE;
-  } catch (const pbvr::OutOfMemoryError& e) {
-    message = e.what();
-    return PBVR_STATUS_OUT_OF_MEMORY;
-  } catch (const pbvr::FileError& e) {
-    message = e.what();
-    return PBVR_STATUS_FILE_ERROR;
-  } catch (const pbvr::UnsupportedError& e) {
-    message = e.what();
-    return PBVR_STATUS_UNSUPPORTED;
-  } catch (const pbvr::CudaError& e) {
-    message = e.what();
-    return PBVR_STATUS_BACKEND_ERROR;
-  } catch (const std::bad_alloc&) {
-    message = "out of host memory";
-    return PBVR_STATUS_OUT_OF_MEMORY;
-  } catch (const std::exception& e) {
-    message = std::string("internal error: ") + e.what();
-    return PBVR_STATUS_INTERNAL_ERROR;
-  } catch (...) {
-    message = "internal error: an unknown exception";
-    return PBVR_STATUS_INTERNAL_ERROR;
-  }
-}
-
-// Runs work(context) on a live context, recording its message there.
 template <typename Work>
 pbvr_status onContext(pbvr_context ctx, const char* function, Work&& work) {
-  const std::shared_ptr<Box> box = find(ctx);
-  if (!box) {
-    tHandleMessage = std::string(function) + ": context " + std::to_string(ctx) +
-                     " is not a live context (never created, or destroyed)";
-    return PBVR_STATUS_INVALID_HANDLE;
-  }
-  const pbvr_status status = guarded(box->message, [&] { work(*box->context); });
-  if (status != PBVR_STATUS_OK) box->message = std::string(function) + ": " + box->message;
-  return status;
-}
-
-void require(bool condition, const std::string& what) {
-  if (!condition) throw pbvr::InvalidArgumentError(what);
-}
-
-pbvr::ArrayView arrayOf(const pbvr_array* array, const char* name, bool indices) {
-  require(array != nullptr, std::string(name) + " is a null pointer");
-  if (indices)
-    require(array->type == PBVR_TYPE_INT32 || array->type == PBVR_TYPE_INT64,
-            std::string(name) + ": the type must be PBVR_TYPE_INT32 or PBVR_TYPE_INT64");
-  else
-    require(array->type == PBVR_TYPE_FLOAT32 || array->type == PBVR_TYPE_FLOAT64,
-            std::string(name) + ": the type must be PBVR_TYPE_FLOAT32 or PBVR_TYPE_FLOAT64");
-  require(array->count >= 0, std::string(name) + ": negative count");
-  require(array->stride_bytes >= 0, std::string(name) + ": negative stride");
-  require(array->count == 0 || array->data != nullptr, std::string(name) + ": null data");
-  static constexpr pbvr::ValueType kTypes[] = {pbvr::ValueType::Float32, pbvr::ValueType::Float64,
-                                               pbvr::ValueType::Int32, pbvr::ValueType::Int64};
-  const pbvr::ValueType type = kTypes[array->type];
-  require(array->stride_bytes == 0 || array->stride_bytes >= pbvr::valueTypeSize(type),
-          std::string(name) + ": the stride is smaller than an element");
-  return {array->data, type, array->count, array->stride_bytes};
-}
-
-std::string nameOf(const char* name) {
-  require(name != nullptr, "the field name is a null pointer");
-  return name;
+  return registry().on(ctx, function, std::forward<Work>(work));
 }
 
 }  // namespace
@@ -132,7 +38,7 @@ pbvr_status pbvr_context_create(int32_t backend, uint32_t flags, pbvr_context* o
 
 pbvr_status pbvr_context_create_on_stream(int32_t backend, uint32_t flags, void* cuda_stream,
                                           pbvr_context* out) {
-  return guarded(tHandleMessage, [&] {
+  return guarded(registry().handleMessage(), [&] {
     require(out != nullptr, "pbvr_context_create: out is a null pointer");
     require(backend >= PBVR_BACKEND_AUTO && backend <= PBVR_BACKEND_CUDA,
             "pbvr_context_create: backend " + std::to_string(backend) +
@@ -142,43 +48,24 @@ pbvr_status pbvr_context_create_on_stream(int32_t backend, uint32_t flags, void*
             "pbvr_context_create: unknown flags " + std::to_string(flags & ~kKnownFlags));
     static constexpr pbvr::BackendKind kKinds[] = {pbvr::BackendKind::Auto, pbvr::BackendKind::Cpu,
                                                    pbvr::BackendKind::Cuda};
-    auto box = std::make_shared<Box>();
-    box->context = std::make_unique<InSituContext>(
+    *out = registry().add(std::make_unique<InSituContext>(
         pbvr::InSituOptions{.backend = kKinds[backend],
                             .progressive = (flags & PBVR_PROGRESSIVE) != 0,
                             .cudaStream = cuda_stream,
-                            .snapshotFields = (flags & PBVR_SNAPSHOT_FIELDS) != 0});
-    std::lock_guard<std::mutex> lock(gRegistryMutex);
-    const pbvr_context handle = gNextHandle++;
-    gRegistry.emplace(handle, std::move(box));
-    *out = handle;
+                            .snapshotFields = (flags & PBVR_SNAPSHOT_FIELDS) != 0}));
   });
 }
 
 pbvr_status pbvr_context_destroy(pbvr_context ctx) {
-  std::shared_ptr<Box> box;
-  {
-    std::lock_guard<std::mutex> lock(gRegistryMutex);
-    const auto it = gRegistry.find(ctx);
-    if (it != gRegistry.end()) {
-      box = std::move(it->second);
-      gRegistry.erase(it);
-    }
-  }
-  if (!box) {
-    tHandleMessage = "pbvr_context_destroy: context " + std::to_string(ctx) +
-                     " is not a live context (never created, or destroyed)";
+  if (!registry().remove(ctx)) {
+    registry().handleMessage() = registry().missing("pbvr_context_destroy", ctx);
     return PBVR_STATUS_INVALID_HANDLE;
   }
   return PBVR_STATUS_OK;  // the context goes with the last reference
 }
 
 const char* pbvr_error_message(pbvr_context ctx) {
-  const std::shared_ptr<Box> box = find(ctx);
-  // The box may die once the lock is gone: hand out a thread-local copy.
-  thread_local std::string copy;
-  copy = box ? box->message : tHandleMessage;
-  return copy.c_str();
+  return registry().message(ctx);
 }
 
 pbvr_status pbvr_backend_name(pbvr_context ctx, char* name, size_t capacity) {
@@ -195,24 +82,14 @@ pbvr_status pbvr_backend_name(pbvr_context ctx, char* name, size_t capacity) {
 pbvr_status pbvr_share_mesh(pbvr_context ctx, const pbvr_array* x, const pbvr_array* y,
                             const pbvr_array* z, const pbvr_array* tets, int64_t cell_count) {
   return onContext(ctx, "pbvr_share_mesh", [&](InSituContext& context) {
-    const pbvr::ArrayView vx = arrayOf(x, "x", false), vy = arrayOf(y, "y", false),
-                          vz = arrayOf(z, "z", false), vt = arrayOf(tets, "tets", true);
-    require(vy.count == vx.count && vz.count == vx.count,
-            "x, y and z have " + std::to_string(vx.count) + ", " + std::to_string(vy.count) +
-                " and " + std::to_string(vz.count) + " values; they must be equal");
-    require(cell_count > 0, "cell_count " + std::to_string(cell_count) + " must be positive");
-    require(vt.count == 4 * cell_count,
-            "tets has " + std::to_string(vt.count) +
-                " indices, expected 4 * cell_count = " + std::to_string(4 * cell_count));
-    require(vt.strideBytes == 0 || vt.strideBytes == pbvr::valueTypeSize(vt.type),
-            "tets must be packed (stride 0 or the element size)");
-    context.shareMesh({vx, vy, vz}, {vt.data, vt.type, cell_count});
+    const auto [points, cells] = pbvr::capi::meshOf(x, y, z, tets, cell_count);
+    context.shareMesh(points, cells);
   });
 }
 
 pbvr_status pbvr_share_field(pbvr_context ctx, const char* name, const pbvr_array* values) {
   return onContext(ctx, "pbvr_share_field", [&](InSituContext& context) {
-    context.shareField(nameOf(name), arrayOf(values, "values", false));
+    context.shareField(nameOf(name), pbvr::capi::arrayOf(values, "values", false));
   });
 }
 
@@ -265,29 +142,16 @@ pbvr_status pbvr_set_seed(pbvr_context ctx, uint64_t seed) {
 pbvr_status pbvr_set_camera(pbvr_context ctx, const double eye[3], const double target[3],
                             const double up[3], double fov_y_degrees) {
   return onContext(ctx, "pbvr_set_camera", [&](InSituContext& context) {
-    require(eye != nullptr && target != nullptr && up != nullptr,
-            "eye, target and up must not be null");
-    pbvr::Camera camera;
-    camera.eye = {eye[0], eye[1], eye[2]};
-    camera.target = {target[0], target[1], target[2]};
-    camera.up = {up[0], up[1], up[2]};
-    camera.fovYDegrees = fov_y_degrees;
-    context.setCamera(camera);
+    context.setCamera(pbvr::capi::cameraOf(eye, target, up, fov_y_degrees));
   });
 }
 
 pbvr_status pbvr_set_transfer_function(pbvr_context ctx, const float* rgba, int32_t entries,
                                        float range_min, float range_max) {
   return onContext(ctx, "pbvr_set_transfer_function", [&](InSituContext& context) {
-    require(rgba != nullptr, "rgba is a null pointer");
-    require(entries >= 2 && entries <= 65536,
-            "entries " + std::to_string(entries) + " is not in 2..65536");
-    std::vector<pbvr::Rgba> table(static_cast<std::size_t>(entries));
-    for (std::size_t i = 0; i < table.size(); ++i)
-      table[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
-    const bool fieldRange = range_min == range_max;
-    pbvr::TransferFunction tf(std::move(table), fieldRange ? 0.0f : range_min,
-                              fieldRange ? 1.0f : range_max);
+    bool fieldRange = false;
+    const pbvr::TransferFunction tf =
+        pbvr::capi::transferFunctionOf(rgba, entries, range_min, range_max, fieldRange);
     context.setTransferFunction(
         tf, fieldRange ? InSituContext::TfRange::Field : InSituContext::TfRange::Fixed);
   });

@@ -2,7 +2,9 @@
 # MPI; this library adds it (docs/architecture.md, decision 13).
 add_library(pbvr_mpi STATIC
   binary_swap_compositor.cpp
+  c_api_mpi.cpp
   dense_compositor.cpp
+  distributed_insitu.cpp
   distributed_progressive.cpp
   display_layout.cpp
   distributed_renderer.cpp
@@ -14,6 +16,8 @@ add_library(pbvr_mpi STATIC
 )
 add_library(pbvr::mpi ALIAS pbvr_mpi)
 target_include_directories(pbvr_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# c_api_support.hpp: the handles and error mapping pbvr.h's C API uses too.
+target_include_directories(pbvr_mpi PRIVATE ${PROJECT_SOURCE_DIR}/libpbvr/src/insitu)
 target_compile_features(pbvr_mpi PUBLIC cxx_std_20)
 target_compile_options(pbvr_mpi PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

@@ -17,6 +17,8 @@ namespace pbvr::mpi {
 namespace {
 
 using Centroids = std::vector<std::array<double, 3>>;
+// count * part / parts without overflow for any 64-bit count.
+__extension__ typedef unsigned __int128 Wide;
 
 /// Recursive coordinate bisection of cells[first, last) into `parts` parts
 /// numbered from `firstPart`. Ties on the cut coordinate go by cell id, so
@@ -41,10 +43,9 @@ void bisect(const Centroids& centroid, std::vector<std::int64_t>& cells, std::si
     if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
   const int leftParts = parts / 2;
   // The left side's share of the cells in proportion to its share of parts.
-  const std::size_t cut =
-      first +
-      static_cast<std::size_t>(static_cast<unsigned __int128>(last - first) *
-                               static_cast<unsigned>(leftParts) / static_cast<unsigned>(parts));
+  const std::size_t cut = first + static_cast<std::size_t>(static_cast<Wide>(last - first) *
+                                                           static_cast<unsigned>(leftParts) /
+                                                           static_cast<unsigned>(parts));
   const auto below = [&](std::int64_t a, std::int64_t b) {
     const double ca = centroid[static_cast<std::size_t>(a)][axis];
     const double cb = centroid[static_cast<std::size_t>(b)][axis];
@@ -154,7 +155,8 @@ std::vector<int> partitionCells(const TetMesh& mesh, int parts, Partition partit
     } else if (partition == Partition::Scattered) {
       part = static_cast<std::uint64_t>(c % parts);
     } else {
-      part = static_cast<std::uint64_t>(static_cast<__int128>(c) * parts / cells);
+      part = static_cast<std::uint64_t>(static_cast<Wide>(c) * static_cast<unsigned>(parts) /
+                                        static_cast<Wide>(cells));
     }
     owner[static_cast<std::size_t>(c)] = static_cast<int>(part);
   }
