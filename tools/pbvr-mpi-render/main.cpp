@@ -62,7 +62,8 @@ int render(const Options& o, int rank, int ranks) {
     settings.density = pbvr::DensityModel::OpacityCorrect;
     settings.unitDistance = o.unitDistance > 0.0 ? o.unitDistance : bounds.radius() / 10.0;
   }
-  const pbvr::mpi::DisplayLayout layout = pbvr::mpi::DisplayLayout::rowBands(o.width, o.height, ranks);
+  const pbvr::mpi::DisplayLayout layout =
+      pbvr::mpi::DisplayLayout::rowBands(o.width, o.height, ranks);
   pbvr::mpi::DistributedRenderer renderer(MPI_COMM_WORLD);
   const pbvr::mpi::Compositing compositing = pbvr::mpi::parseCompositing(o.compositing);
   std::vector<double> keys, reduce, composite, superimpose, total;
