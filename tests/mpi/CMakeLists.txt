@@ -47,3 +47,29 @@ foreach(_ranks 1 2 3 4)
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+
+# The same from Fortran (use mpi, iso_c_binding), when gfortran and Open MPI's
+# Fortran bindings are there.
+include(CheckLanguage)
+check_language(Fortran)
+if(CMAKE_Fortran_COMPILER)
+  enable_language(Fortran)
+  find_package(MPI COMPONENTS Fortran)
+endif()
+if(CMAKE_Fortran_COMPILER AND MPI_Fortran_FOUND)
+  add_executable(test_insitu_mpi_fortran ${PROJECT_SOURCE_DIR}/tests/insitu/pbvr_module.f90
+                                         pbvr_mpi_module.f90 test_insitu_mpi_fortran.f90)
+  set_target_properties(test_insitu_mpi_fortran PROPERTIES LINKER_LANGUAGE CXX
+                        Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/modules)
+  target_link_libraries(test_insitu_mpi_fortran PRIVATE pbvr_mpi MPI::MPI_Fortran gfortran)
+  foreach(_ranks 1 3)
+    add_test(NAME mpi.insitu_fortran.ranks${_ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_ranks} --oversubscribe
+                     $<TARGET_FILE:test_insitu_mpi_fortran>)
+    set_tests_properties(mpi.insitu_fortran.ranks${_ranks} PROPERTIES LABELS mpi TIMEOUT 120
+                         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+else()
+  message(STATUS "pbvr: no gfortran or Open MPI Fortran bindings: the Fortran MPI in-situ test is skipped")
+endif()
