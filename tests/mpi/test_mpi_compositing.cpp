@@ -134,7 +134,7 @@ void run(Checks& checks, int rank, int ranks) {
       const Case& c = all[k];
       const std::string what = where + ", " + c.name;
       std::vector<mpi::Compositing> ways = {mpi::Compositing::Sparse, mpi::Compositing::BinarySwap,
-                                            mpi::Compositing::Auto};
+                                            mpi::Compositing::RadixK, mpi::Compositing::Auto};
       if (!c.settings.gaussian) ways.push_back(mpi::Compositing::Dense);
       for (mpi::Compositing way : ways) {
         const Image& own = distributed.render(mine, tf, camera, c.settings, rows, way);
@@ -174,8 +174,8 @@ void run(Checks& checks, int rank, int ranks) {
   const Bounds bounds = mpi::reduceBounds(MPI_COMM_WORLD, mpi::pointBounds(part.view().points));
   const Scene mine(part.view(), "radial", Subdomain{ids, 0, bounds});
   distributed.setMaxMessageElements(1000);
-  for (mpi::Compositing way :
-       {mpi::Compositing::Dense, mpi::Compositing::Sparse, mpi::Compositing::BinarySwap}) {
+  for (mpi::Compositing way : {mpi::Compositing::Dense, mpi::Compositing::Sparse,
+                               mpi::Compositing::BinarySwap, mpi::Compositing::RadixK}) {
     const Image& own = distributed.render(mine, tf, camera, all[0].settings, rows, way);
     checks.expect(ownMatches(own, expected[0], rows, rank),
                   std::string("1000-element messages, ") + mpi::compositingName(way));

@@ -383,10 +383,12 @@ const std::vector<OptionSpec>& optionTable() {
            o.partition = value;
          }},
         {wall, "--compositing", "", "NAME",
-         "under mpirun: auto, dense, sparse or binary-swap (docs/mpi.md) (default: auto)",
+         "under mpirun: auto, dense, sparse, binary-swap or radix-k (docs/mpi.md) (default: "
+         "auto)",
          [](Options& o, std::string_view option, std::string_view value) {
-           if (value != "auto" && value != "dense" && value != "sparse" && value != "binary-swap")
-             throwBadValue(option, value, "auto, dense, sparse or binary-swap");
+           if (value != "auto" && value != "dense" && value != "sparse" && value != "binary-swap" &&
+               value != "radix-k")
+             throwBadValue(option, value, "auto, dense, sparse, binary-swap or radix-k");
            o.compositing = value;
          }},
 

@@ -1,4 +1,5 @@
-// pbvr: binary-swap compositing over the touched tiles, then direct send.
+// pbvr: binary-swap and radix-k compositing over the touched tiles, then
+// direct send.
 //
 // The ranks beyond the largest power of two P first fold their touched tiles
 // into rank - P. Then, in log2(P) rounds, each of the P ranks halves the
@@ -9,8 +10,16 @@
 // display regions (compositeSparse). A rank sends each of its touched tiles
 // at most once per round, and a round's tiles are only those touched by the
 // ranks merged so far: a corner of the screen costs a corner's keys.
+//
+// Radix-k (Peterka et al. 2009, IceT's default) is the same with groups of k
+// ranks a round instead of pairs: the rank count is factored into rounds of
+// at most k (a prime factor past k makes one round of its own), and in each
+// round a rank splits its range in as many parts as its group has members,
+// keeps the part of its own digit and exchanges the others with the members
+// (k - 1 messages a round, log_k(P) rounds), so no rank is folded away.
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 
@@ -72,7 +81,65 @@ void exchange(MPI_Comm comm, const std::vector<std::uint64_t>& out, int sendTo,
   waitAll(requests);
 }
 
+/// The rounds' group sizes: factors of `ranks`, each at most `k` where a
+/// divisor that small exists, largest first.
+std::vector<int> radixRounds(int ranks, int k) {
+  std::vector<int> rounds;
+  while (ranks > 1) {
+    int factor = 0;
+    for (int d = std::min(k, ranks); d >= 2 && factor == 0; --d)
+      if (ranks % d == 0) factor = d;
+    if (factor == 0) {  // no divisor up to k: the smallest prime factor
+      factor = k + 1;
+      while (ranks % factor != 0) ++factor;
+    }
+    rounds.push_back(factor);
+    ranks /= factor;
+  }
+  return rounds;
+}
+
+/// Part `j` of `parts` of [first, last).
+std::uint64_t partStart(std::uint64_t first, std::uint64_t last, int j, int parts) {
+  return first + (last - first) * static_cast<std::uint64_t>(j) / static_cast<std::uint64_t>(parts);
+}
+
 }  // namespace
+
+std::uint64_t compositeRadixK(MPI_Comm comm, int rank, KeyFrame& keys,
+                              const std::vector<SubpixelRect>& rects, int k, std::uint64_t chunk,
+                              CompositeBuffers& buffers, std::vector<std::uint64_t>& own) {
+  const auto ranks = static_cast<int>(rects.size());
+  const std::uint64_t tiles = keys.touched.size();
+  buffers.outgoing.resize(1);
+  buffers.incoming.resize(1);
+  std::vector<std::uint64_t>& out = buffers.outgoing[0];
+  std::vector<std::uint64_t>& in = buffers.incoming[0];
+  std::uint64_t sent = 0, first = 0, last = tiles;
+  int stride = 1;
+  for (const int group : radixRounds(ranks, k)) {
+    const int digit = (rank / stride) % group;
+    const int base = rank - digit * stride;
+    const std::uint64_t keepFirst = partStart(first, last, digit, group);
+    const std::uint64_t keepLast = partStart(first, last, digit + 1, group);
+    // Shift o: send to the member o digits up, receive from the one o down,
+    // so that every pair meets in the same step.
+    for (int o = 1; o < group; ++o) {
+      const int to = (digit + o) % group, from = (digit - o + group) % group;
+      packTiles(keys, partStart(first, last, to, group), partStart(first, last, to + 1, group),
+                out);
+      exchange(comm, out, base + to * stride, in, base + from * stride, chunk);
+      sent += out.size();
+      mergeTiles(keys, in, keepFirst, keepLast, base + from * stride);
+    }
+    first = keepFirst;
+    last = keepLast;
+    stride *= group;
+  }
+  for (std::uint64_t tile = 0; tile < tiles; ++tile)
+    if (tile < first || tile >= last) keys.touched[tile] = 0;
+  return sent + compositeSparse(comm, rank, keys, rects, chunk, buffers, own);
+}
 
 std::uint64_t compositeBinarySwap(MPI_Comm comm, int rank, KeyFrame& keys,
                                   const std::vector<SubpixelRect>& rects, std::uint64_t chunk,

@@ -1,4 +1,4 @@
-// pbvr: the three ways of taking the per-subpixel minimum of the ranks' keys.
+// pbvr: the ways of taking the per-subpixel minimum of the ranks' keys.
 //
 // Both leave in `own` the minima over all ranks of the keys of rects[rank]
 // (row-major over it) and return the keys this rank sent to others.
@@ -42,5 +42,17 @@ std::uint64_t compositeSparse(MPI_Comm comm, int rank, const KeyFrame& keys,
 std::uint64_t compositeBinarySwap(MPI_Comm comm, int rank, KeyFrame& keys,
                                   const std::vector<SubpixelRect>& rects, std::uint64_t chunk,
                                   CompositeBuffers& buffers, std::vector<std::uint64_t>& own);
+
+/// Radix-k over the touched tiles: rounds of groups of at most `k` ranks
+/// (the rank count factored; a prime factor past k is a round of its own),
+/// each rank keeping one part of its range a round, then direct send to the
+/// owners. Rewrites `keys`. Rects may overlap.
+std::uint64_t compositeRadixK(MPI_Comm comm, int rank, KeyFrame& keys,
+                              const std::vector<SubpixelRect>& rects, int k, std::uint64_t chunk,
+                              CompositeBuffers& buffers, std::vector<std::uint64_t>& own);
+
+/// Radix-k's group size (IceT's default radix is 8; 4 keeps a round's
+/// messages few on the small rank counts measured here).
+inline constexpr int kRadixK = 4;
 
 }  // namespace pbvr::mpi::detail

@@ -73,9 +73,11 @@ const char* compositingName(Compositing compositing) {
     case Compositing::Sparse:
       return "sparse";
     case Compositing::BinarySwap:
+      return "binary-swap";
+    case Compositing::RadixK:
       break;
   }
-  return "binary-swap";
+  return "radix-k";
 }
 
 Compositing parseCompositing(const std::string& name) {
@@ -83,8 +85,9 @@ Compositing parseCompositing(const std::string& name) {
   if (name == "dense") return Compositing::Dense;
   if (name == "sparse") return Compositing::Sparse;
   if (name == "binary-swap") return Compositing::BinarySwap;
+  if (name == "radix-k") return Compositing::RadixK;
   throw InvalidArgumentError("unknown compositing '" + name +
-                             "' (choose auto, dense, sparse or binary-swap)");
+                             "' (choose auto, dense, sparse, binary-swap or radix-k)");
 }
 
 }  // namespace pbvr::mpi

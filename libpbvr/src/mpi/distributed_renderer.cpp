@@ -166,6 +166,10 @@ void DistributedRenderer::frame(const Scene& scene, const TransferFunction& tf,
       stats.keysSent +=
           detail::compositeBinarySwap(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_);
       break;
+    case Compositing::RadixK:
+      stats.keysSent += detail::compositeRadixK(comm_, rank_, keys_, rects, detail::kRadixK, chunk_,
+                                                *buffers_, ownKeys_);
+      break;
     default:
       stats.keysSent +=
           detail::compositeSparse(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_);

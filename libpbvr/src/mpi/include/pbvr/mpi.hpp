@@ -67,9 +67,15 @@ enum class Compositing {
   /// its touched tiles a round, to one partner: fewer messages than direct
   /// send where many ranks touch the same tiles.
   BinarySwap,
+  /// Radix-k (IceT's default strategy) over the touched tiles: the rank
+  /// count factored into rounds of groups of at most 4, each rank keeping
+  /// one part of its tiles a round, then direct send to the owners: log_4
+  /// rounds of up to 3 messages, and no rank folded away when the count is
+  /// not a power of two.
+  RadixK,
 };
 const char* compositingName(Compositing compositing);
-/// "auto", "dense", "sparse", "binary-swap"; InvalidArgumentError otherwise.
+/// "auto", "dense", "sparse", "binary-swap", "radix-k"; InvalidArgumentError otherwise.
 Compositing parseCompositing(const std::string& name);
 
 /// Which pixels each rank superimposes: regions[r] for rank r (width 0: none).
