@@ -10,6 +10,7 @@
 #include "allocation_failure.hpp"
 #include "huge_pages.hpp"
 #include "pbvr/error.hpp"
+#include "running_mean.hpp"
 
 namespace pbvr {
 
@@ -74,29 +75,7 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
     settings_ = settings;
   }
   ++frames_;
-  const bool first = frames_ == 1;
-  const double inverse = 1.0 / frames_;
-  const double previous = first ? 0.0 : 1.0 / (frames_ - 1);
-  double m2Total = 0.0;
-  for (std::size_t i = 0; i < pixels; ++i) {
-    const Rgba& p = frame_.image.pixels[i];
-    double* s = &sum_[4 * i];
-    double* m2 = &m2_[3 * i];
-    const double value[4] = {p.r, p.g, p.b, p.a};
-    // Welford's update of the squared deviations, from the means before and
-    // after this frame (stable where the mean is large and the noise small).
-    for (int k = 0; k < 3; ++k) {
-      const double before = first ? value[k] : value[k] - s[k] * previous;
-      const double after = value[k] - ((first ? 0.0 : s[k]) + value[k]) * inverse;
-      m2[k] = first ? 0.0 : m2[k] + before * after;
-      m2Total += m2[k];
-    }
-    // 0.0 + v, not v: what adding to a zeroed sum gives (+0 for -0).
-    for (int k = 0; k < 4; ++k) s[k] = (first ? 0.0 : s[k]) + value[k];
-    average_.pixels[i] = {static_cast<float>(s[0] * inverse), static_cast<float>(s[1] * inverse),
-                          static_cast<float>(s[2] * inverse), static_cast<float>(s[3] * inverse)};
-  }
-  m2Total_ = m2Total;
+  m2Total_ = detail::addToRunningMean(frame_.image, frames_, sum_, m2_, &average_);
   frame_.stats.framesAccumulated = frames_;
   frame_.stats.estimatedRmse = estimatedRmse();
   return average_;
@@ -122,15 +101,23 @@ const char* stopReasonName(StopReason reason) {
   return "frames";
 }
 
+void StopRule::validate() const {
+  if (!std::isfinite(targetRmse) || targetRmse < 0.0)
+    throw InvalidArgumentError("the target error must be finite and >= 0");
+  if (!std::isfinite(timeBudgetMs) || timeBudgetMs < 0.0)
+    throw InvalidArgumentError("the time budget must be finite and >= 0 ms");
+  if (maxFrames < 1) throw InvalidArgumentError("the frame limit must be >= 1");
+}
+
+int StopRule::firstCheckedFrame() const {
+  return std::clamp(minFrames, 2, maxFrames < 2 ? 2 : maxFrames);
+}
+
 const Image& ProgressiveRenderer::renderUntil(const Scene& scene, const TransferFunction& tf,
                                               const Camera& camera, const RenderSettings& settings,
                                               const StopRule& rule, StopReason* reason) {
-  if (!std::isfinite(rule.targetRmse) || rule.targetRmse < 0.0)
-    throw InvalidArgumentError("the target error must be finite and >= 0");
-  if (!std::isfinite(rule.timeBudgetMs) || rule.timeBudgetMs < 0.0)
-    throw InvalidArgumentError("the time budget must be finite and >= 0 ms");
-  if (rule.maxFrames < 1) throw InvalidArgumentError("the frame limit must be >= 1");
-  const int minFrames = std::clamp(rule.minFrames, 2, rule.maxFrames < 2 ? 2 : rule.maxFrames);
+  rule.validate();
+  const int minFrames = rule.firstCheckedFrame();
   const auto start = std::chrono::steady_clock::now();
   StopReason stopped = StopReason::Frames;
   int rendered = 0;

@@ -22,9 +22,6 @@
 namespace pbvr::cli {
 namespace {
 
-/// A failure another rank reported: this rank exits with status 1 quietly.
-struct FailedElsewhere {};
-
 /// MPI_Init/MPI_Finalize around the run.
 class MpiSession {
  public:
@@ -42,23 +39,6 @@ class MpiSession {
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
 };
-
-/// Runs `step` on every rank and agrees on its failure: the ranks where it
-/// threw rethrow their error, the others throw FailedElsewhere, so that no
-/// rank waits in a collective for one that has given up.
-template <typename Step>
-void together(MPI_Comm comm, Step&& step) {
-  std::exception_ptr failure;
-  try {
-    step();
-  } catch (...) {
-    failure = std::current_exception();
-  }
-  int mine = failure ? 1 : 0, any = 0;
-  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm);
-  if (failure) std::rethrow_exception(failure);
-  if (any != 0) throw FailedElsewhere{};
-}
 
 /// The counters of the ranks' frames summed, the times the slowest rank's.
 FrameStats combineStats(MPI_Comm comm, const mpi::CompositeStats& own, double totalMs) {
@@ -111,7 +91,7 @@ struct Inputs {
 Inputs readInputs(MPI_Comm comm, int rank, int ranks, Options& options) {
   Inputs in;
   TetMesh mesh;
-  together(comm, [&] {
+  mpi::together(comm, [&] {
     in.tf = loadTransferFunction(options);
     mesh = loadMesh(options);
     in.field = chooseField(options, mesh);
@@ -129,7 +109,7 @@ Inputs readInputs(MPI_Comm comm, int rank, int ranks, Options& options) {
   try {
     owner = mpi::partitionOnRoot(comm, mesh, partition);
   } catch (const InvalidArgumentError&) {
-    if (rank != 0) throw FailedElsewhere{};
+    if (rank != 0) throw mpi::FailedOnAnotherRank();
     throw;
   }
   in.part = mpi::extractPart(mesh, owner, rank, in.cellIds);
@@ -176,7 +156,7 @@ int render(MPI_Comm comm, int rank, int ranks, Options options) {
 
   if (tilesOwned) {
     const PixelRect& mine = layout.regions[static_cast<std::size_t>(rank)];
-    together(comm, [&] {
+    mpi::together(comm, [&] {
       if (mine.width > 0) writeImage(tilePath(options.outputPath, rank), own);
     });
     if (!options.overviewPath.empty()) {
@@ -224,8 +204,8 @@ int runDistributed(const Options& options) {
       return 0;
     }
     return render(MPI_COMM_WORLD, rank, ranks, options);
-  } catch (const FailedElsewhere&) {
-    return 1;
+  } catch (const mpi::FailedOnAnotherRank&) {
+    return 1;  // the rank where it failed says why
   } catch (const UsageError&) {
     // The same on every rank (the command line and the mesh are): one copy.
     if (rank != 0) return 2;

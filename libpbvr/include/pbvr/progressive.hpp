@@ -34,6 +34,13 @@ struct StopRule {
   /// (nothing changed) adds them to its frames, a restarted one starts anew.
   int maxFrames = 1;
   int minFrames = 4;
+
+  /// InvalidArgumentError for a negative or non-finite target or budget, or
+  /// a frame limit below 1.
+  void validate() const;
+  /// The frames from which the target error is checked: minFrames within
+  /// [2, max(2, maxFrames)].
+  int firstCheckedFrame() const;
 };
 
 enum class StopReason { TargetError, TimeBudget, Frames };

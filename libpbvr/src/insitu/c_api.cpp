@@ -122,11 +122,8 @@ pbvr_status pbvr_set_subpixel_level(pbvr_context ctx, int32_t level) {
 
 pbvr_status pbvr_set_particle_budget(pbvr_context ctx, double particles) {
   return onContext(ctx, "pbvr_set_particle_budget", [&](InSituContext& context) {
-    require(std::isfinite(particles) && particles >= 0.0 &&
-                particles <= static_cast<double>(pbvr::RenderSettings::kMaxParticleBudget),
-            "particles " + std::to_string(particles) + " is not in [0, 2^40]");
     pbvr::RenderSettings settings = context.settings();
-    settings.particleBudget = static_cast<std::uint64_t>(std::llround(particles));
+    settings.particleBudget = pbvr::capi::particleBudgetOf(particles);
     context.setSettings(settings);
   });
 }

@@ -8,6 +8,7 @@
 // into C or Fortran.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -22,6 +23,7 @@
 #include "pbvr/error.hpp"
 #include "pbvr/mesh.hpp"
 #include "pbvr/pbvr.h"
+#include "pbvr/render_settings.hpp"
 #include "pbvr/transfer_function.hpp"
 
 namespace pbvr::capi {
@@ -177,6 +179,14 @@ inline std::pair<PointsView, TetsView> meshOf(const pbvr_array* x, const pbvr_ar
   require(vt.strideBytes == 0 || vt.strideBytes == valueTypeSize(vt.type),
           "tets must be packed (stride 0 or the element size)");
   return {{vx, vy, vz}, {vt.data, vt.type, cellCount}};
+}
+
+/// pbvr_set_particle_budget's count, checked and rounded.
+inline std::uint64_t particleBudgetOf(double particles) {
+  require(std::isfinite(particles) && particles >= 0.0 &&
+              particles <= static_cast<double>(RenderSettings::kMaxParticleBudget),
+          "particles " + std::to_string(particles) + " is not in [0, 2^40]");
+  return static_cast<std::uint64_t>(std::llround(particles));
 }
 
 /// pbvr_set_camera's look-at camera.

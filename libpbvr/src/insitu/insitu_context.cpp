@@ -148,11 +148,7 @@ void InSituContext::setStopRule(const StopRule& rule) {
   if (!progressive_)
     throw InvalidArgumentError(
         "a stop rule needs a progressive context (InSituOptions::progressive)");
-  if (!std::isfinite(rule.targetRmse) || rule.targetRmse < 0.0 ||
-      !std::isfinite(rule.timeBudgetMs) || rule.timeBudgetMs < 0.0 || rule.maxFrames < 1)
-    throw InvalidArgumentError(
-        "stop rule: the target error and time budget must be finite and >= 0, the frame limit "
-        ">= 1");
+  rule.validate();
   stopRule_ = rule;
 }
 

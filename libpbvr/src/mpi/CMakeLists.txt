@@ -18,6 +18,8 @@ add_library(pbvr::mpi ALIAS pbvr_mpi)
 target_include_directories(pbvr_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # c_api_support.hpp: the handles and error mapping pbvr.h's C API uses too.
 target_include_directories(pbvr_mpi PRIVATE ${PROJECT_SOURCE_DIR}/libpbvr/src/insitu)
+# running_mean.hpp: the progressive sums ProgressiveRenderer adds, bit for bit.
+target_include_directories(pbvr_mpi PRIVATE ${PROJECT_SOURCE_DIR}/libpbvr/src)
 target_compile_features(pbvr_mpi PUBLIC cxx_std_20)
 target_compile_options(pbvr_mpi PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

@@ -157,11 +157,8 @@ pbvr_status pbvr_mpi_set_image_size(pbvr_mpi_context ctx, int32_t width, int32_t
 
 pbvr_status pbvr_mpi_set_particle_budget(pbvr_mpi_context ctx, double particles) {
   return onContext(ctx, "pbvr_mpi_set_particle_budget", [&](DistributedInSituContext& context) {
-    require(std::isfinite(particles) && particles >= 0.0 &&
-                particles <= static_cast<double>(pbvr::RenderSettings::kMaxParticleBudget),
-            "particles " + std::to_string(particles) + " is not in [0, 2^40]");
     pbvr::RenderSettings settings = context.settings();
-    settings.particleBudget = static_cast<std::uint64_t>(std::llround(particles));
+    settings.particleBudget = pbvr::capi::particleBudgetOf(particles);
     context.setSettings(settings);
   });
 }

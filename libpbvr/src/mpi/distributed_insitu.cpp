@@ -12,31 +12,15 @@ namespace pbvr::mpi {
 DistributedInSituContext::DistributedInSituContext(MPI_Comm comm, BackendKind backend)
     : renderer_(comm, backend), comm_(renderer_.communicator()) {}
 
-/// Runs `step` here and agrees on failure: a rank where it threw rethrows
-/// its error, the others throw MpiError, so that no rank is left waiting.
-template <typename Step>
-void DistributedInSituContext::together(Step&& step) {
-  std::exception_ptr failure;
-  try {
-    step();
-  } catch (...) {
-    failure = std::current_exception();
-  }
-  int mine = failure ? 1 : 0, any = 0;
-  detail::check(MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
-  if (failure) std::rethrow_exception(failure);
-  if (any != 0) throw MpiError("the call failed on another rank");
-}
-
 void DistributedInSituContext::failTogether(const std::string& what) {
-  together([&] { throw InvalidArgumentError(what); });
+  mpi::together(comm_, [&] { throw InvalidArgumentError(what); });
   throw InvalidArgumentError(what);  // not reached: together rethrows
 }
 
 void DistributedInSituContext::shareMesh(const PointsView& points, const TetsView& tets,
                                          std::span<const std::int64_t> cellIds) {
   Bounds local;
-  together([&] {
+  mpi::together(comm_, [&] {
     if (tets.cellCount < 1) throw InvalidMeshError("every rank needs at least one cell");
     if (!cellIds.empty() && static_cast<std::int64_t>(cellIds.size()) != tets.cellCount)
       throw InvalidArgumentError(std::to_string(cellIds.size()) + " cell ids for " +
@@ -66,7 +50,7 @@ void DistributedInSituContext::rebuildField(const std::string& name) {
   Field& field = fields_.at(name);
   const bool fresh = !base_;
   try {
-    together([&] {
+    mpi::together(comm_, [&] {
       const FieldView view{name, field.values};
       if (!base_) {
         const TetMeshView mesh{*points_, tets_, {view}};

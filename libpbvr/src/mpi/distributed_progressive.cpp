@@ -7,6 +7,7 @@
 
 #include "mpi_call.hpp"
 #include "pbvr/mpi.hpp"
+#include "running_mean.hpp"
 
 namespace pbvr::mpi {
 
@@ -24,12 +25,8 @@ const Image& DistributedRenderer::renderUntil(const Scene& scene, const Transfer
                                               const Camera& camera, const RenderSettings& settings,
                                               const DisplayLayout& layout, const StopRule& rule,
                                               StopReason* reason, Compositing compositing) {
-  if (!std::isfinite(rule.targetRmse) || rule.targetRmse < 0.0)
-    throw InvalidArgumentError("the target error must be finite and >= 0");
-  if (!std::isfinite(rule.timeBudgetMs) || rule.timeBudgetMs < 0.0)
-    throw InvalidArgumentError("the time budget must be finite and >= 0 ms");
-  if (rule.maxFrames < 1) throw InvalidArgumentError("the frame limit must be >= 1");
-  const int minFrames = std::clamp(rule.minFrames, 2, rule.maxFrames < 2 ? 2 : rule.maxFrames);
+  rule.validate();
+  const int minFrames = rule.firstCheckedFrame();
   const auto start = std::chrono::steady_clock::now();
   stats_ = CompositeStats{};
   StopReason stopped = StopReason::Frames;
@@ -40,32 +37,16 @@ const Image& DistributedRenderer::renderUntil(const Scene& scene, const Transfer
     frameSettings.seed = settings.seed + static_cast<std::uint64_t>(frames);
     frame(scene, tf, camera, frameSettings, layout, compositing, stats_);
     ++frames;
-    // The per-pixel sums and Welford's squared deviations exactly as
-    // ProgressiveRenderer::renderNext updates them (src/progressive.cpp), so
-    // that the mean has its bits.
+    // The per-pixel sums and Welford's squared deviations, by the function
+    // ProgressiveRenderer uses, so that the mean has its bits.
     const std::size_t pixels = image_.pixels.size();
     if (frames == 1) {
       sum_.assign(4 * pixels, 0.0);
       m2_.assign(3 * pixels, 0.0);
     }
-    const bool first = frames == 1;
-    const double inverse = 1.0 / frames;
-    const double previous = first ? 0.0 : 1.0 / (frames - 1);
     // [0]: this rank's sum of squared deviations, [1]: its pixels.
-    double totals[2] = {0.0, static_cast<double>(pixels)};
-    for (std::size_t i = 0; i < pixels; ++i) {
-      const Rgba& p = image_.pixels[i];
-      double* s = &sum_[4 * i];
-      double* m2 = &m2_[3 * i];
-      const double value[4] = {p.r, p.g, p.b, p.a};
-      for (int k = 0; k < 3; ++k) {
-        const double before = first ? value[k] : value[k] - s[k] * previous;
-        const double after = value[k] - ((first ? 0.0 : s[k]) + value[k]) * inverse;
-        m2[k] = first ? 0.0 : m2[k] + before * after;
-        totals[0] += m2[k];
-      }
-      for (int k = 0; k < 4; ++k) s[k] = (first ? 0.0 : s[k]) + value[k];
-    }
+    double totals[2] = {pbvr::detail::addToRunningMean(image_, frames, sum_, m2_, nullptr),
+                        static_cast<double>(pixels)};
     // One reduction a frame gives every rank the same estimate and clock.
     const double elapsed =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -56,3 +56,13 @@ void waitAll(std::vector<MPI_Request>& requests) {
 }
 
 }  // namespace pbvr::mpi::detail
+
+namespace pbvr::mpi {
+
+bool failedOnAnyRank(MPI_Comm comm, bool failedHere) {
+  int mine = failedHere ? 1 : 0, any = 0;
+  detail::check(MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm), "MPI_Allreduce");
+  return any != 0;
+}
+
+}  // namespace pbvr::mpi

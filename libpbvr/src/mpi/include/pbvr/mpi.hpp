@@ -21,6 +21,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,31 @@ class MpiError : public Error {
  public:
   using Error::Error;
 };
+
+/// A collective step that failed on another rank (which reports why).
+class FailedOnAnotherRank : public MpiError {
+ public:
+  FailedOnAnotherRank() : MpiError("the call failed on another rank") {}
+};
+
+/// Collective: true when `failedHere` is true on any rank of `comm`.
+bool failedOnAnyRank(MPI_Comm comm, bool failedHere);
+
+/// Runs `step` on every rank of `comm` and agrees on its failure, so that no
+/// rank waits in a later collective for one that gave up: where it threw,
+/// its exception is rethrown; on the other ranks FailedOnAnotherRank.
+template <typename Step>
+void together(MPI_Comm comm, Step&& step) {
+  std::exception_ptr failure;
+  try {
+    step();
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const bool any = failedOnAnyRank(comm, failure != nullptr);
+  if (failure) std::rethrow_exception(failure);
+  if (any) throw FailedOnAnotherRank();
+}
 
 enum class Compositing {
   /// Dense when some rank touched 90% of the tiles or more, sparse otherwise,

@@ -82,12 +82,10 @@ class DistributedInSituContext {
   /// For a rank whose arguments failed before the context saw them (the C
   /// API's checks), in place of the shareMesh or shareField the others call:
   /// takes part in that call's agreement, so it throws InvalidArgumentError
-  /// (`what`) here and MpiError on the other ranks, and nobody waits.
+  /// (`what`) here and FailedOnAnotherRank on the others, and nobody waits.
   [[noreturn]] void failTogether(const std::string& what);
 
  private:
-  template <typename Step>
-  void together(Step&& step);
   void rebuildField(const std::string& name);
 
   DistributedRenderer renderer_;
