@@ -98,6 +98,8 @@ def main():
     print("| image | ranks | partition | strategy | keys sent (model / measured) | ms (model x ranks/2 cores / measured) |")
     print("|---|---|---|---|---|---|")
     for r in rows:
+        if r["strategy"] not in per_key:
+            continue  # radix-k: measured, not modelled
         S = r["width"] * r["height"] * level * level
         f = r["touched"] / r["ranks"] / tiles_of(r["width"], r["height"], level)
         k, _ = keys(r["strategy"], S, r["ranks"], f)
