@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -129,7 +130,11 @@ int render(MPI_Comm comm, int rank, int ranks, Options options) {
   if (options.reference)
     throw UsageError("--reference integrates the whole mesh in one process: run it without mpirun");
   Inputs in = readInputs(comm, rank, ranks, options);
-  const Scene scene(in.part.view(), in.field, Subdomain{in.cellIds, 0, in.bounds});
+  std::optional<Scene> part;  // made on every rank or on none
+  mpi::together(comm, [&] {
+    part.emplace(in.part.view(), in.field, Subdomain{in.cellIds, 0, in.bounds});
+  });
+  const Scene& scene = *part;
   const int width = options.settings.width, height = options.settings.height;
   const bool tilesOwned = options.wall && options.wall->tiles() <= ranks;
   mpi::DisplayLayout layout = mpi::DisplayLayout::rowBands(width, height, ranks);
