@@ -20,7 +20,7 @@ BoundInputs BoundInputs::of(const Scene& scene, const FramePlan& plan) {
   inputs.sceneId = scene.id();
   inputs.classification = plan.classification;
   inputs.density = plan.density;
-  if (plan.density == kOpacityDensity) inputs.projection = plan.projection;
+  if (plan.density == kOpacityDensity) inputs.projection = wholeWindow(plan.projection);
   inputs.table = *plan.tfTable;
   const TfView tf = plan.tfView(nullptr);
   inputs.tfRangeMin = tf.rangeMin;

@@ -49,6 +49,8 @@ ProjectionView makeProjection(const Camera& camera, int widthSub, int heightSub)
                                         std::tan(camera.fovYDegrees * std::numbers::pi / 360.0));
   view.centerX = 0.5f * static_cast<float>(widthSub);
   view.centerY = 0.5f * static_cast<float>(heightSub);
+  view.windowX = 0.0f;
+  view.windowY = 0.0f;
   view.widthSub = widthSub;
   view.heightSub = heightSub;
   return view;
@@ -85,8 +87,9 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
                                std::to_string(tfMax) + "] is too narrow for float arithmetic");
 
   FramePlan plan;
-  plan.width = settings.width;
-  plan.height = settings.height;
+  const PixelRect rect = settings.renderedRect();
+  plan.width = rect.width;
+  plan.height = rect.height;
   plan.level = settings.subpixelLevel;
   plan.seed = settings.seed;
   plan.classification = classificationMode(settings.classification);
@@ -113,8 +116,13 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
   }
   plan.tfRangeMin = tfMin;
   plan.tfRangeMax = tfMax;
-  plan.projection = makeProjection(camera, settings.width * settings.subpixelLevel,
-                                   settings.height * settings.subpixelLevel);
+  const int level = settings.subpixelLevel;
+  plan.projection = makeProjection(camera, settings.width * level, settings.height * level);
+  // The region's window (exact: the subpixel counts are below 2^24).
+  plan.projection.windowX = static_cast<float>(rect.x * level);
+  plan.projection.windowY = static_cast<float>(rect.y * level);
+  plan.projection.widthSub = rect.width * level;
+  plan.projection.heightSub = rect.height * level;
 
   const double focal = plan.projection.focal;
   plan.candidatesPerBoundVolume = plan.density == kOpacityDensity
@@ -122,8 +130,8 @@ FramePlan makeFramePlan(const Scene& scene, const TransferFunction& tf, const Ca
                                       : static_cast<double>(settings.particleBudget) / totalVolume;
 
   SuperimposeView& s = plan.superimpose;
-  s.width = settings.width;
-  s.height = settings.height;
+  s.width = rect.width;
+  s.height = rect.height;
   s.level = settings.subpixelLevel;
   s.background = settings.background;
   s.classification = plan.classification;

@@ -30,6 +30,16 @@ void RenderSettings::validate() const {
     throw InvalidArgumentError("unknown density model");
   if (imageMemory != ImageMemory::Host && imageMemory != ImageMemory::Device)
     throw InvalidArgumentError("unknown image memory");
+  if (region != PixelRect{}) {
+    const PixelRect& r = region;
+    if (r.width <= 0 || r.height <= 0 || r.x < 0 || r.y < 0 ||
+        static_cast<long long>(r.x) + r.width > width ||
+        static_cast<long long>(r.y) + r.height > height)
+      throw InvalidArgumentError("the region " + std::to_string(r.width) + "x" +
+                                 std::to_string(r.height) + " at (" + std::to_string(r.x) + ", " +
+                                 std::to_string(r.y) + ") is not inside the " +
+                                 std::to_string(width) + "x" + std::to_string(height) + " image");
+  }
   if (threads < 0 || threads > kMaxThreads)
     throw InvalidArgumentError("thread count must be in 0.." + std::to_string(kMaxThreads) +
                                ", got " + std::to_string(threads));

@@ -123,18 +123,18 @@ void Renderer::renderAsync(const Scene& scene, const TransferFunction& tf, const
   frame.stats.cells = scene.cellCount();
   frame.stats.cellsSkipped = scene.check().degenerateCells;
   frame.stats.density = settings.density == DensityModel::OpacityCorrect ? "opacity" : "paper";
-  frame.image.width = settings.width;
-  frame.image.height = settings.height;
+  frame.image.width = plan.width;
+  frame.image.height = plan.height;
   frame.devicePixels = nullptr;
   if (!plan.imageOnHost) {
     backend_->checkFrameMemory(plan, 0);
     frame.image.pixels.clear();
   } else {
-    const std::size_t pixels = static_cast<std::size_t>(settings.width) * settings.height;
+    const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
     backend_->checkFrameMemory(plan, pixels * sizeof(Rgba));
     const auto image = [&] {
-      return "the " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
-             " image (" + std::to_string((pixels * sizeof(Rgba)) >> 20) + " MiB)";
+      return "the " + std::to_string(plan.width) + "x" + std::to_string(plan.height) + " image (" +
+             std::to_string((pixels * sizeof(Rgba)) >> 20) + " MiB)";
     };
     detail::convertAllocationFailure(image, [&] {
       // Every backend writes every pixel.

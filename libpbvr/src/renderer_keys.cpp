@@ -21,6 +21,14 @@ void requireHostScene(const Scene& scene, BackendKind kind) {
         "the scene's arrays are in GPU memory: render it on the CUDA backend");
 }
 
+/// A part's keys cover the whole image: compositing and superimposeKeys
+/// address them so.
+void requireWholeImage(const RenderSettings& settings) {
+  if (settings.region != PixelRect{})
+    throw InvalidArgumentError(
+        "a region (RenderSettings::region) is for whole frames, not for the keys of a part");
+}
+
 }  // namespace
 
 CandidateSum Renderer::expectedCandidates(const Scene& scene, const TransferFunction& tf,
@@ -28,6 +36,7 @@ CandidateSum Renderer::expectedCandidates(const Scene& scene, const TransferFunc
                                           const DomainTotals& domain) {
   finishFrame();
   requireHostScene(scene, backend_->kind());
+  requireWholeImage(settings);
   const detail::FramePlan plan = detail::makeFramePlan(scene, tf, camera, settings, &domain);
   const detail::Sum128 sum = backend_->expectedCandidateSum(scene, plan);
   return {sum.hi, sum.lo};
@@ -39,6 +48,7 @@ void Renderer::renderKeys(const Scene& scene, const TransferFunction& tf, const 
   finishFrame();
   const auto start = std::chrono::steady_clock::now();
   requireHostScene(scene, backend_->kind());
+  requireWholeImage(settings);
   detail::FramePlan plan = detail::makeFramePlan(scene, tf, camera, settings, &domain);
   const std::uint64_t subpixels = plan.subpixelCount();
   // The keys take the host memory an image would.

@@ -22,6 +22,12 @@ struct Image {
   const Rgba& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
 };
 
+/// A rectangle of pixels of an image: x, y its top-left pixel.
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool operator==(const PixelRect&) const = default;
+};
+
 /// The 8-bit value writePng writes for `v`: clamped to [0, 1], v * 255
 /// rounded (in double), NaN to 0. Programs that show an image in 8 bits (the
 /// viewer) use it too, so that what they show is what writePng writes.

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pbvr/image.hpp"
 #include "pbvr/stats.hpp"
 
 namespace pbvr {
@@ -59,12 +60,6 @@ struct KeyFrame {
   int heightSub() const { return height * level; }
   int tilesX() const { return (widthSub() + kTileSize - 1) / kTileSize; }
   int tilesY() const { return (heightSub() + kTileSize - 1) / kTileSize; }
-};
-
-/// A rectangle of pixels of the image.
-struct PixelRect {
-  int x = 0, y = 0, width = 0, height = 0;
-  bool operator==(const PixelRect&) const = default;
 };
 
 }  // namespace pbvr

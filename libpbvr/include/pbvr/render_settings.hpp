@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "pbvr/color.hpp"
+#include "pbvr/image.hpp"
 
 namespace pbvr {
 
@@ -90,6 +91,16 @@ struct RenderSettings {
   /// with a TF 90% transparent, 0.458 -> 0.454 ms with a full one). With
   /// false, stageMs stays empty and only totalMs is measured.
   bool stageTimes = true;
+  /// A part of the width x height image to render, or (width 0) all of it.
+  /// The frame's image is then region.width x region.height and holds those
+  /// pixels of the whole image, bit for bit (the budget, its cap included,
+  /// is the whole image's), except at its edges with the Gaussian (clamped
+  /// at the region's edges: give it a one-pixel margin). Cells that cannot
+  /// reach the region draw no candidates, so a small region costs a part of
+  /// a frame: progressive frames spent where the error is
+  /// (StopRule::adaptive, docs/adaptive.md). Not for the keys of a part of a
+  /// mesh (Renderer::renderKeys).
+  PixelRect region{};
 
   /// 2^40 (about 1.1e12): far beyond any frame, and counts stay exact in double.
   static constexpr std::uint64_t kMaxParticleBudget = 1ull << 40;
@@ -97,8 +108,13 @@ struct RenderSettings {
 
   /// Throws InvalidArgumentError for a size <= 0 or above 32768, a subpixel
   /// level outside 1..16, a budget above kMaxParticleBudget, a thread count
-  /// outside 0..kMaxThreads, a non-finite background or depth strength outside [0, 1].
+  /// outside 0..kMaxThreads, a non-finite background, a depth strength
+  /// outside [0, 1], or a region that is empty or not inside the image.
   void validate() const;
+  /// The pixels a frame renders: `region`, or the whole image.
+  PixelRect renderedRect() const {
+    return region.width == 0 ? PixelRect{0, 0, width, height} : region;
+  }
 
   bool operator==(const RenderSettings&) const = default;
 };

@@ -41,10 +41,34 @@ struct ProjectionView {
   /// Perspective: subpixels per world unit at depth 1, (H*l / 2) / tan(fov / 2).
   /// Orthographic: subpixels per world unit, H*l / orthoHeight.
   float focal;
-  float centerX, centerY;   // W*l / 2, H*l / 2
-  int widthSub, heightSub;  // W*l, H*l
-  int orthographic;         // 0 or 1
+  float centerX, centerY;  // W*l / 2, H*l / 2: the whole image's centre
+  /// The buffer: widthSub x heightSub subpixels from column windowX, row
+  /// windowY of the whole image (RenderSettings::region; 0, 0, W*l, H*l for
+  /// all of it). The window's origin is an integer held as a float, and a
+  /// point's column is (centerX + x) - windowX: subtracting an integer below
+  /// it from a float is exact, so a point lands in the same subpixel as in
+  /// the whole image, shifted.
+  float windowX, windowY;
+  int widthSub, heightSub;
+  int orthographic;  // 0 or 1
 };
+
+/// True when `v` renders a region, not the whole image.
+PBVR_HD inline bool windowed(const ProjectionView& v) {
+  return v.windowX != 0.0f || v.windowY != 0.0f || v.widthSub != 2.0f * v.centerX ||
+         v.heightSub != 2.0f * v.centerY;
+}
+
+/// `v` with the whole image as its window. The per-cell bounds and the
+/// budget are the whole image's whatever the region, so that a region's
+/// cells draw the whole frame's candidates (its pixels are the whole frame's)
+/// and frames of regions and of the whole image share one budget cache.
+PBVR_HD inline ProjectionView wholeWindow(ProjectionView v) {
+  v.windowX = v.windowY = 0.0f;
+  v.widthSub = static_cast<int>(2.0f * v.centerX);
+  v.heightSub = static_cast<int>(2.0f * v.centerY);
+  return v;
+}
 
 /// What every particle of a frame shares.
 struct ParticleFrame {

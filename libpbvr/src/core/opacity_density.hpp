@@ -72,17 +72,23 @@ PBVR_HD inline CellInView cellInView(const ProjectionView& v, const float x[4], 
   return out;
 }
 
-/// True when the whole cell lies beyond one plane of the view frustum.
+/// True when the whole cell lies beyond one plane of the view frustum (of
+/// the window's, ProjectionView::windowX).
 PBVR_HD inline bool outsideView(const ProjectionView& v, const CellInView& c) {
+  // The window's edges in subpixels from the image's centre: +-centerX and
+  // +-centerY, exactly, for the whole image.
+  const double rightEdge = static_cast<double>(v.windowX) + v.widthSub - v.centerX;
+  const double leftEdge = static_cast<double>(v.windowX) - v.centerX;
+  const double topEdge = v.centerY - static_cast<double>(v.windowY);
+  const double bottomEdge = v.centerY - static_cast<double>(v.windowY) - v.heightSub;
   int right = 0, left = 0, below = 0, above = 0, nearer = 0, farther = 0;
   for (int k = 0; k < 4; ++k) {
-    // Image-plane extent at the corner's depth, in view units times f.
-    const double halfWidth = v.orthographic ? v.centerX : v.centerX * c.z[k];
-    const double halfHeight = v.orthographic ? v.centerY : v.centerY * c.z[k];
-    right += c.xe[k] * v.focal > halfWidth;
-    left += c.xe[k] * v.focal < -halfWidth;
-    above += c.ye[k] * v.focal > halfHeight;
-    below += c.ye[k] * v.focal < -halfHeight;
+    // The edges at the corner's depth, in view units times f.
+    const double scale = v.orthographic ? 1.0 : c.z[k];
+    right += c.xe[k] * v.focal > rightEdge * scale;
+    left += c.xe[k] * v.focal < leftEdge * scale;
+    above += c.ye[k] * v.focal > topEdge * scale;
+    below += c.ye[k] * v.focal < bottomEdge * scale;
     nearer += c.z[k] < v.nearPlane;
     farther += c.z[k] > v.farPlane;
   }

@@ -130,14 +130,15 @@ PBVR_HD inline double cellBound(const SceneView& scene, std::int64_t cell,
   const float maxOpacity = cellMaxOpacity(data, frame.tf, frame.classification);
   if (frame.density == kPaperDensity) return maxOpacity > 0.0f ? maxOpacity : 0.0f;
   const CellInView corners = cellInView(frame.projection, data.x, data.y, data.z);
-  return cellDensityBound(frame.projection, corners, maxOpacity);
+  return cellDensityBound(wholeWindow(frame.projection), corners, maxOpacity);
 }
 
-/// Paper mode: true when no particle of the cell can land in the view, so
-/// that its candidates need not be drawn (the opacity-correct mode's bound is
-/// already 0 for such cells). The budget stays independent of the camera.
+/// True when no particle of the cell can land in the view, so that its
+/// candidates need not be drawn: in paper mode, whose budget stays
+/// independent of the camera, and for a region (the opacity-correct mode's
+/// bound, the whole image's, is already 0 for cells outside the image).
 PBVR_HD inline bool cellCulled(const CellData& cell, const ParticleFrame& frame) {
-  return frame.density == kPaperDensity &&
+  return (frame.density == kPaperDensity || windowed(frame.projection)) &&
          outsideView(frame.projection, cellInView(frame.projection, cell.x, cell.y, cell.z));
 }
 

@@ -158,8 +158,8 @@ PBVR_HD inline ProjectedLanes<F> projectLanes(const ProjectionView& v, F x, F y,
   const F xe = out.dx * v.right[0] + out.dy * v.right[1] + out.dz * v.right[2];
   const F ye = out.dx * v.up[0] + out.dy * v.up[1] + out.dz * v.up[2];
   const F scale = v.orthographic ? F(v.focal) : v.focal / out.depth;
-  const F sx = v.centerX + xe * scale;
-  const F sy = v.centerY - ye * scale;
+  const F sx = (v.centerX + xe * scale) - v.windowX;
+  const F sy = (v.centerY - ye * scale) - v.windowY;
   out.inView = maskAnd(out.inView, maskAnd(maskAnd(sx >= 0.0f, sy >= 0.0f),
                                            maskAnd(sx < static_cast<float>(v.widthSub),
                                                    sy < static_cast<float>(v.heightSub))));
