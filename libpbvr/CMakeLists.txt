@@ -14,6 +14,7 @@ add_library(pbvr STATIC
   src/mesh.cpp
   src/mesh_generators.cpp
   src/progressive.cpp
+  src/progressive_adaptive.cpp
   src/render_settings.cpp
   src/renderer.cpp
   src/renderer_keys.cpp

@@ -30,6 +30,7 @@ add_executable(pbvr_tests
   test_reference.cpp
   test_reference_integrator.cpp
   test_region.cpp
+  test_adaptive.cpp
   test_render.cpp
   test_render_cpu_vs_cuda.cpp
   test_sampling.cpp

@@ -18,6 +18,8 @@ ProgressiveRenderer::ProgressiveRenderer(BackendKind kind) : renderer_(kind) {}
 
 void ProgressiveRenderer::reset() {
   frames_ = 0;
+  regionFrames_ = 0;
+  blockFrames_.clear();
 }
 
 bool ProgressiveRenderer::sameInputs(const Scene& scene, const TransferFunction& tf,
@@ -36,7 +38,7 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
   RenderSettings frameSettings = restart ? settings : settings_;
   frameSettings.threads = settings.threads;
   frameSettings.seed = (restart ? settings.seed : settings_.seed) +
-                       static_cast<std::uint64_t>(restart ? 0 : frames_);
+                       static_cast<std::uint64_t>(restart ? 0 : frameCount());
   // Render first: if it throws, the run so far stays as it was.
   renderer_.render(scene, tf, camera, frameSettings, frame_);
 
@@ -62,6 +64,8 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
           });
     }
     frames_ = 0;
+    regionFrames_ = 0;
+    blockFrames_.clear();
     detail::resizeRewritten(sum_, 4 * pixels);
     detail::resizeRewritten(m2_, 3 * pixels);
     average_.width = frame_.image.width;
@@ -75,14 +79,28 @@ const Image& ProgressiveRenderer::renderNext(const Scene& scene, const TransferF
     settings_ = settings;
   }
   ++frames_;
-  m2Total_ = detail::addToRunningMean(frame_.image, frames_, sum_, m2_, &average_);
-  frame_.stats.framesAccumulated = frames_;
+  if (blockFrames_.empty()) {
+    m2Total_ = detail::addToRunningMean(frame_.image, frames_, sum_, m2_, &average_);
+  } else {
+    // A run that rendered regions: its pixels have frames of their own.
+    addToBlocks({0, 0, average_.width, average_.height}, {0, 0, blocksX_, blocksY_});
+    sinceWholeFrame_ = 0;
+  }
+  frame_.stats.framesAccumulated = frameCount();
+  frame_.stats.regionFrames = regionFrames_;
   frame_.stats.estimatedRmse = estimatedRmse();
   return average_;
 }
 
 double ProgressiveRenderer::estimatedRmse() const {
   if (frames_ < 2 || average_.pixels.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (!blockFrames_.empty()) {
+    double meanVariance = 0.0;  // summed over pixels and R, G, B, then divided
+    for (std::size_t b = 0; b < blockFrames_.size(); ++b)
+      meanVariance += blockVariance_[b] / blockFrames_[b];
+    meanVariance /= 3.0 * static_cast<double>(average_.pixels.size());
+    return std::sqrt(std::max(meanVariance, 0.0));
+  }
   // Per pixel and channel: variance m2 / (n - 1), the mean's variance / n.
   const double n = frames_;
   const double meanVariance = m2Total_ / ((n - 1.0) * n * 3.0 * average_.pixels.size());
@@ -122,7 +140,10 @@ const Image& ProgressiveRenderer::renderUntil(const Scene& scene, const Transfer
   StopReason stopped = StopReason::Frames;
   int rendered = 0;
   for (;;) {
-    renderNext(scene, tf, camera, settings);
+    if (rule.adaptive && frames_ >= minFrames && sameInputs(scene, tf, camera, settings))
+      renderAdaptive(scene, tf, camera, settings);
+    else
+      renderNext(scene, tf, camera, settings);
     ++rendered;
     if (rendered >= rule.maxFrames) break;
     if (rule.targetRmse > 0.0 && frames_ >= minFrames && estimatedRmse() < rule.targetRmse) {

@@ -34,6 +34,14 @@ struct StopRule {
   /// (nothing changed) adds them to its frames, a restarted one starts anew.
   int maxFrames = 1;
   int minFrames = 4;
+  /// Spend frames where the error is: after minFrames whole frames, each
+  /// frame renders the rectangle of the image (RenderSettings::region) whose
+  /// estimated error falls the most for its expected cost, or the whole
+  /// image where no part of it does better, and at least every 8th frame the
+  /// whole image; each pixel averages its own frames, so the mean still
+  /// converges to the same expected image (docs/adaptive.md, with the time
+  /// to an error against whole frames). maxFrames counts every frame.
+  bool adaptive = false;
 
   /// InvalidArgumentError for a negative or non-finite target or budget, or
   /// a frame limit below 1.
@@ -63,11 +71,14 @@ class ProgressiveRenderer {
                            const RenderSettings& settings, const StopRule& rule,
                            StopReason* reason = nullptr);
 
-  /// Frames averaged in the current run (0 after construction or reset()).
-  int frameCount() const { return frames_; }
+  /// Frames rendered in the current run (0 after construction or reset()),
+  /// those of a region (StopRule::adaptive) included.
+  int frameCount() const { return frames_ + regionFrames_; }
+  /// The frames of the current run that rendered a region of the image.
+  int regionFrameCount() const { return regionFrames_; }
   /// The estimated RMSE of average() against its expected image: the square
   /// root of the mean over pixels and R, G, B of variance / frames, each
-  /// pixel's variance over the run's frames. NaN before 2 frames. What it
+  /// pixel's variance over its frames. NaN before 2 frames. What it
   /// does not include: paper mode's model bias against the exact integral,
   /// the Gaussian's blur (it estimates the smoothed image's noise), and the
   /// budget's cap in opacity mode when it binds (FrameStats::densityScale).
@@ -84,14 +95,31 @@ class ProgressiveRenderer {
  private:
   bool sameInputs(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                   const RenderSettings& settings) const;
+  // StopRule::adaptive (progressive_adaptive.cpp).
+  void startBlocks();
+  void renderAdaptive(const Scene& scene, const TransferFunction& tf, const Camera& camera,
+                      const RenderSettings& settings);
+  /// Adds frame_ (of `rendered`, in the image's pixels) to the blocks of
+  /// `blocks` (in blocks), which it covers.
+  void addToBlocks(const PixelRect& rendered, const PixelRect& blocks);
 
   Renderer renderer_;
   Frame frame_;
   std::vector<double> sum_;  // RGBA per pixel
   std::vector<double> m2_;   // RGB per pixel: sum of squared deviations (Welford)
   Image average_;
-  int frames_ = 0;
+  int frames_ = 0;        // whole frames of the run
+  int regionFrames_ = 0;  // frames of a region (StopRule::adaptive)
   double m2Total_ = 0.0;  // the sum of m2_, updated with it
+  // Once a run renders regions: blocks of blockSize_ x blockSize_ pixels,
+  // row-major, each with its frames and the sum of its pixels' variances
+  // (m2 / (frames - 1), R, G, B), and each block's cost of a frame as
+  // estimated when the regions began (ms).
+  int blockSize_ = 0, blocksX_ = 0, blocksY_ = 0;
+  std::vector<int> blockFrames_;
+  std::vector<double> blockVariance_, blockCost_;
+  double fixedCostMs_ = 0.0;  // a frame's cost beyond its blocks'
+  int sinceWholeFrame_ = 0;
   // The inputs of the current run.
   std::uint64_t sceneId_ = 0;
   std::vector<Rgba> tfTable_;

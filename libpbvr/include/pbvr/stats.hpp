@@ -56,6 +56,9 @@ struct FrameStats {
   /// What ended a render-until loop: "target_error", "time_budget" or
   /// "frames"; empty for frames rendered one at a time.
   std::string stoppedBy;
+  /// Of framesAccumulated, those that rendered a region of the image where
+  /// the error was (StopRule::adaptive).
+  int regionFrames = 0;
   /// Milliseconds per stage, in pipeline order (stage names are backend specific).
   std::vector<std::pair<std::string, double>> stageMs;
   double totalMs = 0.0;

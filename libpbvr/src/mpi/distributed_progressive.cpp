@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "mpi_call.hpp"
+#include "pbvr/error.hpp"
 #include "pbvr/mpi.hpp"
 #include "running_mean.hpp"
 
@@ -26,6 +27,10 @@ const Image& DistributedRenderer::renderUntil(const Scene& scene, const Transfer
                                               const DisplayLayout& layout, const StopRule& rule,
                                               StopReason* reason, Compositing compositing) {
   rule.validate();
+  // Ranks composite whole frames (or the layout's regions) of one frame index.
+  if (rule.adaptive)
+    throw InvalidArgumentError(
+        "StopRule::adaptive is for one process's image, not DistributedRenderer");
   const int minFrames = rule.firstCheckedFrame();
   const auto start = std::chrono::steady_clock::now();
   stats_ = CompositeStats{};

@@ -180,6 +180,7 @@ class DistributedRenderer {
   /// order (by rank), so a run stopped by the target error may, where the
   /// estimate lands within rounding of the target, stop one frame apart from
   /// the single process's (lastStats().frame: the count and the estimate).
+  /// InvalidArgumentError for StopRule::adaptive (one process's image only).
   const Image& renderUntil(const Scene& scene, const TransferFunction& tf, const Camera& camera,
                            const RenderSettings& settings, const DisplayLayout& layout,
                            const StopRule& rule, StopReason* reason = nullptr,
