@@ -52,6 +52,8 @@ struct Options {
   /// The target-error loop's targets; --targets runs only that loop.
   std::vector<double> targets{0.02, 0.01, 0.005};
   bool targetsOnly = false;
+  /// The target-error loop also with StopRule::adaptive, beside the uniform one.
+  bool adaptive = false;
 };
 
 constexpr std::string_view kUsage =
@@ -60,6 +62,7 @@ constexpr std::string_view kUsage =
     "  [--backend cpu|cuda|auto] [--levels 1,2,4] [--particles 1000000,4000000]\n"
     "  [--max-frames N] [--reference-rays N] [--cache-dir DIR] [--csv FILE]\n"
     "  [--references-only] [--targets E,E,...  (only the target-error loop)]\n"
+    "  [--adaptive  (the target-error loop also with regions where the error is)]\n"
     "Exit status: 0 success, 1 run-time error, 2 usage error.\n";
 
 /// A comma list of at least one value, each parsed by `parse`.
@@ -77,6 +80,7 @@ Options parse(int argc, char** argv, bool& help) {
   tools::CommandLine commandLine(/*positionals=*/false);
   commandLine.stopFlag("-h,--help", help);
   commandLine.flag("--references-only", [&] { o.referencesOnly = true; });
+  commandLine.flag("--adaptive", [&] { o.adaptive = true; });
   commandLine.option("--mesh", "FILE", [&](Value, Value value) { o.mesh = value; });
   commandLine.option("--field", "NAME", [&](Value, Value value) { o.field = value; });
   commandLine.option("--label", "NAME", [&](Value, Value value) { o.label = value; });
@@ -211,32 +215,37 @@ class References {
 void targetLoop(const Options& o, const Scene& scene, const TransferFunction& tf,
                 const Camera& camera, const RenderSettings& base, const Image& truth) {
   const std::string targetHeader =
-      "mesh,backend,device,mode,level,target,frames,total_ms,estimated_rmse,rmse,stopped_by";
+      "mesh,backend,device,mode,level,loop,target,frames,region_frames,total_ms,estimated_rmse,"
+      "rmse,stopped_by";
   // (stdout only: the CSV keeps one table for error_vs_time_report.py)
   std::cout << targetHeader << '\n';
-  for (const double target : o.targets) {
-    RenderSettings settings = base;
-    settings.density = DensityModel::OpacityCorrect;
-    settings.subpixelLevel = o.levels.front();
-    settings.particleBudget = 1ull << 36;
-    ProgressiveRenderer run(o.backend);
-    run.renderNext(scene, tf, camera, settings);  // warm-up (uploads, allocations)
-    run.reset();
-    StopReason reason = StopReason::Frames;
-    const auto start = std::chrono::steady_clock::now();
-    const Image& average =
-        run.renderUntil(scene, tf, camera, settings,
-                        {.targetRmse = target, .maxFrames = o.maxFrames * 64}, &reason);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const FrameStats& stats = run.lastStats();
-    char row[512];
-    std::snprintf(row, sizeof row, "%s,%s,%s,opacity,%d,%g,%d,%.4f,%.6g,%.6g,%s", o.label.c_str(),
-                  stats.backend.c_str(), stats.device.c_str(), settings.subpixelLevel, target,
-                  run.frameCount(), ms, run.estimatedRmse(), compareImages(average, truth).rmse,
-                  stopReasonName(reason));
-    std::cout << row << std::endl;
-  }
+  for (const double target : o.targets)
+    for (const bool adaptive : {false, true}) {
+      if (adaptive && !o.adaptive) continue;
+      RenderSettings settings = base;
+      settings.density = DensityModel::OpacityCorrect;
+      settings.subpixelLevel = o.levels.front();
+      settings.particleBudget = 1ull << 36;
+      ProgressiveRenderer run(o.backend);
+      run.renderNext(scene, tf, camera, settings);  // warm-up (uploads, allocations)
+      run.reset();
+      StopReason reason = StopReason::Frames;
+      const auto start = std::chrono::steady_clock::now();
+      const Image& average = run.renderUntil(
+          scene, tf, camera, settings,
+          {.targetRmse = target, .maxFrames = o.maxFrames * 64, .adaptive = adaptive}, &reason);
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
+      const FrameStats& stats = run.lastStats();
+      char row[512];
+      std::snprintf(row, sizeof row, "%s,%s,%s,opacity,%d,%s,%g,%d,%d,%.4f,%.6g,%.6g,%s",
+                    o.label.c_str(), stats.backend.c_str(), stats.device.c_str(),
+                    settings.subpixelLevel, adaptive ? "adaptive" : "uniform", target,
+                    run.frameCount(), run.regionFrameCount(), ms, run.estimatedRmse(),
+                    compareImages(average, truth).rmse, stopReasonName(reason));
+      std::cout << row << std::endl;
+    }
 }
 
 void run(const Options& o) {

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Run on the GPU machine with gpu/stage carried (scripts/gpu/stage_session.sh
 # made it): the CUDA tests, bench_render base against new (3 repetitions,
-# medians), the in-situ measurements (the solver alone, a frame every step, a
-# 10% share, synchronous and async, at 196k and 10M tets), the RFA GPU path,
-# CUDA time to an error, the 50.9M-tet run with pbvr's memory,
+# medians), CUDA time to an error (uniform and --adaptive), the in-situ
+# measurements (the solver alone, a frame every step, a 10% share, synchronous
+# and async, at 196k and 10M tets), the RFA GPU path, the 50.9M-tet run with pbvr's memory,
 # compute-sanitizer and bench_render of a second base when staged; each
 # stage starts only before its time mark, so that the whole fits a 300 s call.
 # Logs go to $OUT (no PNG sequences: too many files come back).
@@ -33,11 +33,23 @@ bench() {  # bench VARIANT: base, new or base2 (when staged)
 }
 left 100 && bench base && bench new
 
+el evt
+# Time to an error on CUDA (issue 17): the target loop at 0.02/0.01/0.005 and
+# at each VTK mapper's own RMSE (benchmarks/results/README.md), uniform and
+# --adaptive (docs/adaptive.md), 3 runs each.
+if [ -d "$s/refs" ] && left 130; then
+  for m in "bluntfin.pbvm --label bluntfin --unit-distance 0.25 --targets 0.02,0.01,0.005,0.0161,0.00604,0.0107" \
+           "spx.inp --label spx --unit-distance 0.3 --targets 0.02,0.01,0.005,0.0174,0.00549,0.0332"; do
+    for r in 1 2 3; do timeout 30 "$s/new/bench_error_vs_time" --mesh "$s/data/"$m --levels 3 \
+      --backend cuda --adaptive --cache-dir "$s/refs" 2>&1 | grep -v '^mesh,'; done
+  done | tee "$out/evt_targets_cuda.csv" | sort | awk -F, '{print $1, $6, $7, $8, $9, $10, $12}'
+fi
+
 el insitu
 im="$s/new/insitu_minimal"
 for args in "--every 1 --steps 300" "--every 1 --steps 300 --share 0.1" "--every 1 --steps 300 --async --share 0.1" \
   "--points 120 --every 1 --steps 150" "--points 120 --every 1 --steps 150 --share 0.1" "--points 120 --every 1 --steps 150 --async --share 0.1"; do
-  left 150 || break
+  left 170 || break
   echo "== insitu_minimal $args"; timeout 30 $im $args 2>&1 | grep -vE "^  (pbvr_update|last frame)"; echo "rc=${PIPESTATUS[0]}"
 done
 
@@ -53,17 +65,6 @@ for args in "" "--every 1 --duration 120" "--every 1 --duration 120 --gpu-budget
   tr -d '\n ' < "$d/summary.json" | grep -oE "$keys" | tr '\n' ' '; echo
   find "$d" -name '*.png' ! -name '*_0000.png' -delete
 done
-fi
-
-el evt
-# Time to an error on CUDA (issue 17): the target loop at 0.02/0.01/0.005 and
-# at each VTK mapper's own RMSE (benchmarks/results/README.md), 3 runs each.
-if [ -d "$s/refs" ] && left 215; then
-  for m in "bluntfin.pbvm --label bluntfin --unit-distance 0.25 --targets 0.02,0.01,0.005,0.0161,0.00604,0.0107" \
-           "spx.inp --label spx --unit-distance 0.3 --targets 0.02,0.01,0.005,0.0174,0.00549,0.0332"; do
-    for r in 1 2 3; do timeout 30 "$s/new/bench_error_vs_time" --mesh "$s/data/"$m --levels 3 \
-      --backend cuda --cache-dir "$s/refs" 2>&1 | grep -v '^mesh,'; done
-  done | tee "$out/evt_targets_cuda.csv" | sort | awk -F, '{print $1, $6, $7, $8, $10, $11}'
 fi
 
 el big

@@ -156,6 +156,14 @@ add_test(NAME cli.render_time_budget
                  --particles 200k --target-error 1e-9 --time-budget 50 --stats=-)
 set_tests_properties(cli.render_time_budget PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"stopped_by\":\"time_budget\"")
+# The same loop with regions where the error is.
+add_test(NAME cli.render_adaptive
+         COMMAND ${_cli_exe} ${_cli_spx} -o ${_cli_dir}/adaptive.png --size 96x32 --backend cpu
+                 --density opacity --unit-distance 0.5 --particles 200k --target-error 0.01
+                 --adaptive --stats=-)
+set_tests_properties(cli.render_adaptive PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"estimated_rmse\":0\\.00[0-9]*,\"stopped_by\":\"target_error\",\"region_frames\":[1-9]")
+pbvr_cli_check_image(cli.render_adaptive ${_cli_dir}/adaptive.png 96 32)
 pbvr_cli_check_image(cli.render_target_error ${_cli_dir}/target.png 32 24)
 pbvr_cli_check_image(cli.render_reference ${_cli_dir}/reference.pfm 32 24)
 # A display wall in one process: each tile is the crop of the whole wall.
@@ -231,6 +239,8 @@ pbvr_cli_error_test(reference_with_frames 2 ${_cli_spx} ${_cli_out} --reference 
 pbvr_cli_error_test(target_error_zero 2 ${_cli_spx} ${_cli_out} --target-error 0)
 pbvr_cli_error_test(time_budget_word 2 ${_cli_spx} ${_cli_out} --time-budget soon)
 pbvr_cli_error_test(reference_with_target 2 ${_cli_spx} ${_cli_out} --reference --target-error 0.01)
+pbvr_cli_error_test(adaptive_one_frame 2 ${_cli_spx} ${_cli_out} --adaptive --frames 1)
+pbvr_cli_error_test(adaptive_reference 2 ${_cli_spx} ${_cli_out} --adaptive --reference)
 pbvr_cli_error_test(reference_pre 2 ${_cli_spx} ${_cli_out} --reference --classification pre)
 pbvr_cli_error_test(reference_with_stats 2 ${_cli_spx} ${_cli_out} --reference --stats -)
 pbvr_cli_error_test(reference_rays_alone 2 ${_cli_spx} ${_cli_out} --reference-rays 3)

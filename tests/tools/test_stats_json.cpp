@@ -52,6 +52,7 @@ TEST(StatsJson, KeysInTheDocumentedOrder) {
                                             "frames_accumulated",
                                             "estimated_rmse",
                                             "stopped_by",
+                                            "region_frames",
                                             "ms",
                                             "total_ms"}));
   std::vector<std::string> stages;

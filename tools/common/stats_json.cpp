@@ -40,6 +40,7 @@ std::string statsJson(const FrameStats& stats, const std::vector<std::int64_t>& 
   json["estimated_rmse"] = number(stats.estimatedRmse);
   json["stopped_by"] =
       stats.stoppedBy.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(stats.stoppedBy);
+  json["region_frames"] = stats.regionFrames;
   nlohmann::ordered_json& ms = json["ms"] = nlohmann::ordered_json::object();
   for (const auto& [stage, milliseconds] : stats.stageMs) ms[stage] = number(milliseconds);
   json["total_ms"] = number(stats.totalMs);

@@ -5,11 +5,10 @@
 // density_scale, budget_capped, budget_reused, particles_generated,
 // particles_culled, particles_emitted, particles_projected, bytes_uploaded,
 // bytes_downloaded, bytes_converted, gpu_ms, frames_accumulated,
-// estimated_rmse (null before 2 frames), stopped_by (null for one frame), ms (stage name ->
-// milliseconds, in pipeline order) and total_ms; a frame rendered over MPI
-// ranks adds ranks (their number) and cells_per_rank (the cells each rank
-// rendered, a list in rank order). JSON has no NaN or infinity:
-// those become null.
+// estimated_rmse (null before 2 frames), stopped_by (null for one frame), region_frames, ms (stage
+// name -> milliseconds, in pipeline order) and total_ms; a frame rendered over MPI ranks adds ranks
+// (their number) and cells_per_rank (the cells each rank rendered, a list in rank order). JSON has
+// no NaN or infinity: those become null.
 #pragma once
 
 #include <cstdint>

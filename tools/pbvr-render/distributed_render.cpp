@@ -129,6 +129,8 @@ Inputs readInputs(MPI_Comm comm, int rank, int ranks, Options& options) {
 int render(MPI_Comm comm, int rank, int ranks, Options options) {
   if (options.reference)
     throw UsageError("--reference integrates the whole mesh in one process: run it without mpirun");
+  if (options.adaptive)
+    throw UsageError("--adaptive renders regions of one process's image: run it without mpirun");
   Inputs in = readInputs(comm, rank, ranks, options);
   std::optional<Scene> part;  // made on every rank or on none
   mpi::together(comm, [&] {

@@ -66,7 +66,8 @@ int runSingleProcess(const Options& parsed) {
     progressive.renderUntil(scene, tf, camera, options.settings,
                             {.targetRmse = options.targetError,
                              .timeBudgetMs = options.timeBudgetMs,
-                             .maxFrames = options.frames},
+                             .maxFrames = options.frames,
+                             .adaptive = options.adaptive},
                             &reason);
     image = progressive.average();
     stats = progressive.lastStats();

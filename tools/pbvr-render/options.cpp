@@ -332,6 +332,11 @@ const std::vector<OptionSpec>& optionTable() {
          [](Options& o, std::string_view option, std::string_view value) {
            o.timeBudgetMs = parsePositive(option, value);
          }},
+        {accuracy, "--adaptive", "", "",
+         "in the frame loop, after 4 whole frames, render only the rectangle of the image whose "
+         "estimated error falls the most for its cost (each pixel averages its own frames; "
+         "docs/adaptive.md says when it wins) (default: off)",
+         [](Options& o, std::string_view, std::string_view) { o.adaptive = true; }},
         {accuracy, "--reference", "", "",
          "write the exact expected image (emission-absorption integral of the chosen density "
          "model, double precision) for the same mesh, field, TF, camera and size instead of a "
@@ -521,6 +526,7 @@ void checkCombinations(const Options& options, const std::vector<std::string_vie
     throw UsageError("--reference-rays applies to --reference");
   if (options.reference) {
     if (options.frames > 1) throw UsageError("--frames and --reference exclude each other");
+    if (options.adaptive) throw UsageError("--adaptive does not apply to --reference");
     if (options.targetError > 0.0 || options.timeBudgetMs > 0.0)
       throw UsageError("--target-error and --time-budget do not apply to --reference");
     if (!options.statsPath.empty())
@@ -642,6 +648,10 @@ Options parseOptions(int argc, const char* const* argv) {
   // A loop that stops on the error or the time: the frame count is its limit.
   if ((options.targetError > 0.0 || options.timeBudgetMs > 0.0) && !options.framesSet)
     options.frames = 100000;
+  if (options.adaptive && options.frames == 1)
+    throw UsageError(
+        "--adaptive refines a frame loop: give --frames N > 1, --target-error or "
+        "--time-budget");
   options.meshPath = commandLine.positionals().front();
   return options;
 }

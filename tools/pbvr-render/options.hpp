@@ -76,6 +76,9 @@ struct Options {
   double targetError = 0.0;
   /// --time-budget: average frames until they took this many ms (0: off).
   double timeBudgetMs = 0.0;
+  /// --adaptive: the frame loop's frames after the 4th render where the error
+  /// is (StopRule::adaptive).
+  bool adaptive = false;
   /// Write the exact reference image (renderReference) instead of PBVR's.
   bool reference = false;
   /// Reference: rays per pixel = referenceRays^2.
