@@ -136,6 +136,8 @@ void run(Checks& checks, int rank, int ranks) {
       std::vector<mpi::Compositing> ways = {mpi::Compositing::Sparse, mpi::Compositing::BinarySwap,
                                             mpi::Compositing::RadixK, mpi::Compositing::Auto};
       if (!c.settings.gaussian) ways.push_back(mpi::Compositing::Dense);
+      // IceT: exact here too (no two ranks' particles in a subpixel at one depth).
+      if (!c.settings.gaussian && mpi::haveIceT()) ways.push_back(mpi::Compositing::IceT);
       for (mpi::Compositing way : ways) {
         const Image& own = distributed.render(mine, tf, camera, c.settings, rows, way);
         checks.expect(ownMatches(own, expected[k], rows, rank),
@@ -173,6 +175,15 @@ void run(Checks& checks, int rank, int ranks) {
   const TetMesh part = mpi::extractPart(mesh, owner, rank, ids);
   const Bounds bounds = mpi::reduceBounds(MPI_COMM_WORLD, mpi::pointBounds(part.view().points));
   const Scene mine(part.view(), "radial", Subdomain{ids, 0, bounds});
+  if (mpi::haveIceT()) {
+    bool refused = false;
+    try {
+      distributed.render(mine, tf, camera, all[2].settings, rows, mpi::Compositing::IceT);
+    } catch (const InvalidArgumentError&) {
+      refused = true;
+    }
+    checks.expect(refused, "icet refuses the Gaussian (its margins overlap)");
+  }
   distributed.setMaxMessageElements(1000);
   for (mpi::Compositing way : {mpi::Compositing::Dense, mpi::Compositing::Sparse,
                                mpi::Compositing::BinarySwap, mpi::Compositing::RadixK}) {

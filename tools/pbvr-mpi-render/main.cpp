@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   app.add_option("--density", o.density)->check(CLI::IsMember({"paper", "opacity"}));
   app.add_option("--unit-distance", o.unitDistance);
   app.add_option("--compositing", o.compositing)
-      ->check(CLI::IsMember({"auto", "dense", "sparse", "binary-swap", "radix-k"}));
+      ->check(CLI::IsMember({"auto", "dense", "sparse", "binary-swap", "radix-k", "icet"}));
   app.add_option("--partition", o.partition, "how the cells are cut into the ranks' parts")
       ->check(CLI::IsMember({"contiguous", "scattered", "random", "rcb", "metis"}));
   app.add_option("--repeat", o.repeat, "frames to time");

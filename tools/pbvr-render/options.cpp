@@ -388,12 +388,12 @@ const std::vector<OptionSpec>& optionTable() {
            o.partition = value;
          }},
         {wall, "--compositing", "", "NAME",
-         "under mpirun: auto, dense, sparse, binary-swap or radix-k (docs/mpi.md) (default: "
-         "auto)",
+         "under mpirun: auto, dense, sparse, binary-swap, radix-k or icet (ParaView's IceT, "
+         "where built with it; docs/mpi.md) (default: auto)",
          [](Options& o, std::string_view option, std::string_view value) {
            if (value != "auto" && value != "dense" && value != "sparse" && value != "binary-swap" &&
-               value != "radix-k")
-             throwBadValue(option, value, "auto, dense, sparse, binary-swap or radix-k");
+               value != "radix-k" && value != "icet")
+             throwBadValue(option, value, "auto, dense, sparse, binary-swap, radix-k or icet");
            o.compositing = value;
          }},
 

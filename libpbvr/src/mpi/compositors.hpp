@@ -7,6 +7,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "key_rects.hpp"
@@ -18,6 +19,10 @@ namespace pbvr::mpi::detail {
 struct CompositeBuffers {
   std::vector<std::uint64_t> send, round;
   std::vector<std::vector<std::uint64_t>> outgoing, incoming;
+  // compositeIceT's: its context (made on first use) and image.
+  std::shared_ptr<void> icet;
+  std::vector<std::uint32_t> icetColour;
+  std::vector<float> icetDepth;
 };
 
 /// MPI_Reduce_scatter_block(MPI_MIN, MPI_UINT64_T) over every rank's rect,
@@ -50,6 +55,13 @@ std::uint64_t compositeBinarySwap(MPI_Comm comm, int rank, KeyFrame& keys,
 std::uint64_t compositeRadixK(MPI_Comm comm, int rank, KeyFrame& keys,
                               const std::vector<SubpixelRect>& rects, int k, std::uint64_t chunk,
                               CompositeBuffers& buffers, std::vector<std::uint64_t>& own);
+
+/// IceT (built with PBVR_HAVE_ICET only; icet_compositor.cpp says how the
+/// keys map to its z-buffer image): the regions as tiles, each displayed by
+/// its rank. Returns IceT's bytes sent / 8. Rects must not overlap.
+std::uint64_t compositeIceT(MPI_Comm comm, int rank, const KeyFrame& keys,
+                            const std::vector<SubpixelRect>& rects, CompositeBuffers& buffers,
+                            std::vector<std::uint64_t>& own);
 
 /// Radix-k's group size (IceT's default radix is 8; 4 keeps a round's
 /// messages few on the small rank counts measured here).

@@ -74,6 +74,8 @@ const char* compositingName(Compositing compositing) {
       return "sparse";
     case Compositing::BinarySwap:
       return "binary-swap";
+    case Compositing::IceT:
+      return "icet";
     case Compositing::RadixK:
       break;
   }
@@ -86,8 +88,9 @@ Compositing parseCompositing(const std::string& name) {
   if (name == "sparse") return Compositing::Sparse;
   if (name == "binary-swap") return Compositing::BinarySwap;
   if (name == "radix-k") return Compositing::RadixK;
+  if (name == "icet") return Compositing::IceT;
   throw InvalidArgumentError("unknown compositing '" + name +
-                             "' (choose auto, dense, sparse, binary-swap or radix-k)");
+                             "' (choose auto, dense, sparse, binary-swap, radix-k or icet)");
 }
 
 }  // namespace pbvr::mpi

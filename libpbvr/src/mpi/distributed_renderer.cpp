@@ -111,10 +111,13 @@ void DistributedRenderer::frame(const Scene& scene, const TransferFunction& tf,
   // The Gaussian reads a pixel's neighbours: each owner superimposes a
   // one-pixel margin too, which overlaps its neighbours' regions.
   const int margin = settings.gaussian ? 1 : 0;
-  if (settings.gaussian && compositing == Compositing::Dense)
+  if (settings.gaussian && (compositing == Compositing::Dense || compositing == Compositing::IceT))
+    throw InvalidArgumentError(std::string(compositingName(compositing)) +
+                               " compositing needs disjoint regions, and the Gaussian's margins "
+                               "overlap: use sparse or auto compositing with the Gaussian");
+  if (compositing == Compositing::IceT && !haveIceT())
     throw InvalidArgumentError(
-        "dense compositing needs disjoint regions, and the Gaussian's margins overlap: "
-        "use sparse or auto compositing with the Gaussian");
+        "this build has no IceT: install paraview-dev and rebuild, or use another compositing");
 
   auto start = Clock::now();
   DomainTotals domain;
@@ -166,6 +169,11 @@ void DistributedRenderer::frame(const Scene& scene, const TransferFunction& tf,
       stats.keysSent +=
           detail::compositeBinarySwap(comm_, rank_, keys_, rects, chunk_, *buffers_, ownKeys_);
       break;
+    case Compositing::IceT:
+#if PBVR_HAVE_ICET
+      stats.keysSent += detail::compositeIceT(comm_, rank_, keys_, rects, *buffers_, ownKeys_);
+#endif
+      break;
     case Compositing::RadixK:
       stats.keysSent += detail::compositeRadixK(comm_, rank_, keys_, rects, detail::kRadixK, chunk_,
                                                 *buffers_, ownKeys_);
@@ -192,6 +200,10 @@ void DistributedRenderer::frame(const Scene& scene, const TransferFunction& tf,
          region.height, image_);
   }
   stats.superimposeMs += msSince(start);
+}
+
+bool haveIceT() {
+  return PBVR_HAVE_ICET != 0;
 }
 
 const Image& DistributedRenderer::render(const Scene& scene, const TransferFunction& tf,

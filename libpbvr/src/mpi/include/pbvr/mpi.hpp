@@ -99,9 +99,19 @@ enum class Compositing {
   /// rounds of up to 3 messages, and no rank folded away when the count is
   /// not a power of two.
   RadixK,
+  /// IceT (ParaView 5.11's, paraview-dev; haveIceT()): the keys as IceT's
+  /// z-buffer image (the depth bits as a float below 1, the payload as the
+  /// colour) through icetCompositeImage, the reduce strategy with radix-k,
+  /// each region a tile its rank displays. Exact but where two ranks'
+  /// particles in a subpixel have the same depth (the payload is then
+  /// IceT's pick, not the lower one); disjoint regions only (no Gaussian).
+  /// For measuring pbvr's own compositors against (docs/mpi.md).
+  IceT,
 };
+/// Whether this build has IceT (Compositing::IceT).
+bool haveIceT();
 const char* compositingName(Compositing compositing);
-/// "auto", "dense", "sparse", "binary-swap", "radix-k"; InvalidArgumentError otherwise.
+/// "auto", "dense", "sparse", "binary-swap", "radix-k", "icet"; InvalidArgumentError otherwise.
 Compositing parseCompositing(const std::string& name);
 
 /// Which pixels each rank superimposes: regions[r] for rank r (width 0: none).
