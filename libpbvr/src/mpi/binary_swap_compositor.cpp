@@ -33,14 +33,15 @@ namespace {
 constexpr int kCountTag = 2;
 constexpr int kTilesTag = 3;
 
-/// The touched tiles of [first, last) as (index, the tile's keys row by row).
+/// The touched tiles of [first, last) as (index, the tile's keys: appendPart).
 void packTiles(const KeyFrame& keys, std::uint64_t first, std::uint64_t last,
                std::vector<std::uint64_t>& out) {
   out.clear();
   for (std::uint64_t tile = first; tile < last; ++tile) {
     if (keys.touched[tile] == 0) continue;
+    const std::size_t header = out.size();
     out.push_back(tile);
-    appendRect(keys, tileRect(keys, tile), out);
+    if (appendPart(keys, tileRect(keys, tile), out)) out[header] |= kPackedTile;
   }
 }
 
@@ -50,16 +51,16 @@ void mergeTiles(KeyFrame& keys, const std::vector<std::uint64_t>& in, std::uint6
                 std::uint64_t last, int peer) {
   const auto stride = static_cast<std::int64_t>(keys.widthSub());
   for (std::size_t at = 0; at < in.size();) {
-    const std::uint64_t tile = in[at++];
+    const bool packed = (in[at] & kPackedTile) != 0;
+    const std::uint64_t tile = in[at++] & ~kPackedTile;
     const SubpixelRect rect = tile >= first && tile < last ? tileRect(keys, tile) : SubpixelRect{};
-    if (rect.empty() || at + rect.count() > in.size())
+    if (!rect.empty())
+      at = mergePart(in, at, packed, rect, keys.keys.data() + rect.y0 * stride + rect.x0, stride);
+    if (rect.empty() || at == kBadPart)
       throw MpiError("a binary-swap message from rank " + std::to_string(peer) +
                      " holds a tile outside the range this rank merges (ranks disagree on the "
                      "frame)");
-    minBlock(keys.keys.data() + rect.y0 * stride + rect.x0, stride, in.data() + at, rect.width(),
-             rect.width(), rect.height());
     keys.touched[tile] = 1;
-    at += rect.count();
   }
 }
 

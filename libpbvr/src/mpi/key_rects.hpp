@@ -71,4 +71,70 @@ inline void mergeInto(std::vector<std::uint64_t>& own, const SubpixelRect& ownRe
            ownRect.width(), src, srcStride, part.width(), part.height());
 }
 
+/// A tile's header word in a message: its index, and this bit when its keys
+/// come packed (appendPart).
+inline constexpr std::uint64_t kPackedTile = 1ull << 63;
+static_assert(KeyFrame::kTileSize * KeyFrame::kTileSize <= 0x10000, "positions fit 16 bits");
+
+/// Appends `part` of the frame's keys (at most a tile) to `message`: row
+/// after row, or, where that is shorter (few particles in the tile: at l >= 2
+/// most of its subpixels are empty), packed: the count n of keys that are
+/// not empty, their positions in the part (row-major, 16 bits each, 4 to a
+/// word), then the n keys. Returns whether it packed.
+inline bool appendPart(const KeyFrame& keys, const SubpixelRect& part,
+                       std::vector<std::uint64_t>& message) {
+  const auto stride = static_cast<std::int64_t>(keys.widthSub());
+  std::uint64_t filled = 0;
+  for (std::int64_t y = part.y0; y < part.y1; ++y)
+    for (std::int64_t x = part.x0; x < part.x1; ++x)
+      filled += keys.keys[static_cast<std::size_t>(y * stride + x)] != kEmptySubpixelKey;
+  if (1 + (filled + 3) / 4 + filled >= part.count()) {
+    appendRect(keys, part, message);
+    return false;
+  }
+  message.push_back(filled);
+  const std::size_t positions = message.size();
+  message.resize(positions + (filled + 3) / 4, 0);
+  std::uint64_t k = 0;
+  for (std::int64_t y = part.y0; y < part.y1; ++y)
+    for (std::int64_t x = part.x0; x < part.x1; ++x) {
+      const std::uint64_t key = keys.keys[static_cast<std::size_t>(y * stride + x)];
+      if (key == kEmptySubpixelKey) continue;
+      const auto at = static_cast<std::uint64_t>((y - part.y0) * part.width() + (x - part.x0));
+      message[positions + k / 4] |= at << (16 * (k % 4));
+      message.push_back(key);
+      ++k;
+    }
+  return true;
+}
+
+/// What mergePart returns for a message too short or a position outside the part.
+inline constexpr std::size_t kBadPart = ~std::size_t{0};
+
+/// Min-merges the part appendPart wrote at in[at] (after its header word)
+/// into `dst`, the part's first key in a buffer of row stride `dstStride`.
+/// Returns where the next header is, or kBadPart.
+inline std::size_t mergePart(const std::vector<std::uint64_t>& in, std::size_t at, bool packed,
+                             const SubpixelRect& part, std::uint64_t* dst, std::int64_t dstStride) {
+  const std::uint64_t count = part.count();
+  if (!packed) {
+    if (at + count > in.size()) return kBadPart;
+    minBlock(dst, dstStride, in.data() + at, part.width(), part.width(), part.height());
+    return at + count;
+  }
+  if (at >= in.size()) return kBadPart;
+  const std::uint64_t n = in[at++];
+  const std::uint64_t words = (n + 3) / 4;
+  if (n > count || at + words + n > in.size()) return kBadPart;
+  const std::uint64_t* positions = in.data() + at;
+  const std::uint64_t* packedKeys = positions + words;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const auto p = static_cast<std::int64_t>((positions[k / 4] >> (16 * (k % 4))) & 0xffffu);
+    if (p >= static_cast<std::int64_t>(count)) return kBadPart;
+    std::uint64_t& slot = dst[(p / part.width()) * dstStride + p % part.width()];
+    slot = std::min(slot, packedKeys[k]);
+  }
+  return at + words + n;
+}
+
 }  // namespace pbvr::mpi::detail

@@ -1,4 +1,5 @@
 // pbvr: sparse compositing, the touched tiles sent straight to their owners.
+#include <algorithm>
 #include <cstddef>
 #include <string>
 
@@ -10,7 +11,6 @@ namespace pbvr::mpi::detail {
 namespace {
 
 constexpr int kKeysTag = 1;
-
 }  // namespace
 
 std::uint64_t compositeSparse(MPI_Comm comm, int rank, const KeyFrame& keys,
@@ -24,7 +24,8 @@ std::uint64_t compositeSparse(MPI_Comm comm, int rank, const KeyFrame& keys,
   buffers.incoming.resize(static_cast<std::size_t>(ranks));
   for (auto& message : buffers.outgoing) message.clear();
   // A message is, per tile: its index, then its keys inside the receiver's
-  // rect, row after row (the receiver knows both rectangles' shapes).
+  // rect (the receiver knows both rectangles' shapes), row after row or
+  // packed (appendPart).
   for (std::uint64_t tile = 0; tile < keys.touched.size(); ++tile) {
     if (keys.touched[tile] == 0) continue;
     const SubpixelRect rect = tileRect(keys, tile);
@@ -36,8 +37,9 @@ std::uint64_t compositeSparse(MPI_Comm comm, int rank, const KeyFrame& keys,
         continue;
       }
       std::vector<std::uint64_t>& message = buffers.outgoing[static_cast<std::size_t>(peer)];
+      const std::size_t header = message.size();
       message.push_back(tile);
-      appendRect(keys, part, message);
+      if (appendPart(keys, part, message)) message[header] |= kPackedTile;
     }
   }
   std::vector<std::uint64_t> sendCounts(static_cast<std::size_t>(ranks));
@@ -66,14 +68,21 @@ std::uint64_t compositeSparse(MPI_Comm comm, int rank, const KeyFrame& keys,
   waitAll(requests);
   for (int peer = 0; peer < ranks; ++peer) {
     const std::vector<std::uint64_t>& in = buffers.incoming[static_cast<std::size_t>(peer)];
+    const auto mismatch = [&] {
+      return MpiError("a sparse compositing message from rank " + std::to_string(peer) +
+                      " does not match this rank's region (ranks disagree on the layout)");
+    };
     for (std::size_t at = 0; at < in.size();) {
-      const SubpixelRect part = intersect(tileRect(keys, in[at]), ownRect);
+      const bool packed = (in[at] & kPackedTile) != 0;
+      const std::uint64_t tile = in[at] & ~kPackedTile;
+      if (tile >= keys.touched.size()) throw mismatch();
+      const SubpixelRect part = intersect(tileRect(keys, tile), ownRect);
       ++at;
-      if (part.empty() || at + part.count() > in.size())
-        throw MpiError("a sparse compositing message from rank " + std::to_string(peer) +
-                       " does not match this rank's region (ranks disagree on the layout)");
-      mergeInto(own, ownRect, part, in.data() + at, part.width());
-      at += part.count();
+      if (part.empty()) throw mismatch();
+      at = mergePart(in, at, packed, part,
+                     own.data() + (part.y0 - ownRect.y0) * ownRect.width() + (part.x0 - ownRect.x0),
+                     ownRect.width());
+      if (at == kBadPart) throw mismatch();
     }
   }
   return sent;
