@@ -1,6 +1,7 @@
 # pbvr-rfa: the RFA treatment, rendered in-situ (build/bin/pbvr-rfa). Its
 # parts are a library (rfa_app) so that the tests run the same code.
-add_library(rfa_app STATIC options.cpp cpu_run.cpp insitu_view.cpp vtu_writer.cpp history.cpp)
+add_library(rfa_app STATIC options.cpp cpu_run.cpp insitu_view.cpp png_writer.cpp vtu_writer.cpp
+                           history.cpp)
 target_include_directories(rfa_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rfa_app PUBLIC rfa_sim pbvr pbvr_tool_support nlohmann_json::nlohmann_json)
 target_compile_options(rfa_app PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)

@@ -101,6 +101,7 @@ InSituView::InSituView(const Mesh& mesh, TreatmentRun& run, const ViewSettings& 
           {.share = settings.gpuShare / static_cast<double>(settings.fields.size())});
     contexts_.push_back(std::move(context));
   }
+  png_ = std::make_unique<PngWriter>(backendName() == "cuda");
 }
 
 std::string InSituView::backendName() const {
@@ -130,7 +131,7 @@ FrameReport InSituView::render(const RenderFields& fields, const std::string& di
     char file[64];
     std::snprintf(file, sizeof file, "/%s_%04d.png", option.c_str(), frame);
     const auto start = std::chrono::steady_clock::now();
-    pbvr::writePng(directory + file, context.image());
+    png_->write(directory + file, context.image());
     report.pngMs +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }

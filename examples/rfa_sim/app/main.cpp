@@ -98,10 +98,13 @@ nlohmann::json summary(const Options& options, const Mesh& mesh, const Treatment
       {"frames_skipped", totals.framesSkipped},
       {"fields_per_frame", options.view.fields.size()},
       {"png_ms_per_frame", perFrame(totals.pngMs)},
+      {"png_encode_ms_per_frame", perFrame(view.pngEncodeMs())},
       {"wall_ms_per_step", perStep(totals.wallMs)},
       {"render_share", totals.solverMs + totals.renderMs > 0.0
                            ? totals.renderMs / (totals.solverMs + totals.renderMs)
                            : 0.0},
+      // What --gpu-budget shares out: the renderer's part of the loop's wall time.
+      {"render_wall_share", totals.wallMs > 0.0 ? totals.renderMs / totals.wallMs : 0.0},
       {"cg_iterations_per_step", totals.steps ? double(totals.cgIterations) / totals.steps : 0.0},
       {"bytes_uploaded", totals.bytesUploaded},
       {"bytes_converted", totals.bytesConverted},
@@ -179,6 +182,7 @@ int runTreatment(const Options& options, const Mesh& mesh, bool wantGpu, double 
                    history.back().lesionCm3, clock(elapsed * (steps - step) / step).c_str());
     }
     std::fprintf(stderr, "\n");
+    view.finishPngs();
   } catch (const std::exception&) {
     std::fprintf(stderr, "\n");
     writeCourse("failed");  // what was written so far stays

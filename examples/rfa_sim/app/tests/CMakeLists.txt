@@ -3,7 +3,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(rfa_app_tests test_gpu_agreement.cpp
+add_executable(rfa_app_tests test_gpu_agreement.cpp test_png_writer.cpp
                              ${PROJECT_SOURCE_DIR}/examples/rfa_sim/sim/tests/support/structured_box.cpp)
 target_include_directories(rfa_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/rfa_sim/sim/tests)
 target_link_libraries(rfa_app_tests PRIVATE rfa_app GTest::gtest GTest::gtest_main)
