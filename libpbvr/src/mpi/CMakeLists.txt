@@ -37,10 +37,13 @@ endif()
 
 # IceT (optional): Compositing::IceT, the engine pbvr's compositors are
 # measured against. Debian packages it inside ParaView 5.11 (paraview-dev).
-find_path(ICET_INCLUDE_DIR IceTMPI.h PATHS /usr/include/paraview-5.11/vtkicet/src/include)
-find_library(ICET_CORE_LIBRARY vtkIceTCore-pv5.11)
-find_library(ICET_MPI_LIBRARY vtkIceTMPI-pv5.11)
-if(ICET_INCLUDE_DIR AND ICET_CORE_LIBRARY AND ICET_MPI_LIBRARY)
+option(PBVR_WITH_ICET "IceT compositing (Compositing::IceT) where ParaView's IceT is found" ON)
+if(PBVR_WITH_ICET)
+  find_path(ICET_INCLUDE_DIR IceTMPI.h PATHS /usr/include/paraview-5.11/vtkicet/src/include)
+  find_library(ICET_CORE_LIBRARY vtkIceTCore-pv5.11)
+  find_library(ICET_MPI_LIBRARY vtkIceTMPI-pv5.11)
+endif()
+if(PBVR_WITH_ICET AND ICET_INCLUDE_DIR AND ICET_CORE_LIBRARY AND ICET_MPI_LIBRARY)
   target_sources(pbvr_mpi PRIVATE icet_compositor.cpp)
   target_include_directories(pbvr_mpi SYSTEM PRIVATE ${ICET_INCLUDE_DIR})
   target_compile_definitions(pbvr_mpi PRIVATE PBVR_HAVE_ICET=1)
