@@ -59,7 +59,7 @@ class InSituView {
   // One context a field: each frames one field, so its time budget sees the
   // interval between its own frames (the solver's steps), not the other's.
   std::vector<std::unique_ptr<pbvr::InSituContext>> contexts_;
-  std::unique_ptr<PngWriter> png_;  // on a thread of its own on the CUDA backend
+  std::unique_ptr<PngWriter> png_;  // on a thread of its own on CUDA with a GPU budget
 };
 
 }  // namespace rfa::app

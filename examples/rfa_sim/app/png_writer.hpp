@@ -1,6 +1,6 @@
 // pbvr-rfa's PNG files, encoded on a thread of their own when pbvr renders
-// on the GPU: encoding (about 5 ms a field and frame at 800x600) stays out of
-// the time loop, and out of the wall time whose share the GPU budget
+// on the GPU under a GPU budget (InSituView says when): encoding (about 5 ms a field and frame at
+// 800x600) stays out of the time loop, and out of the wall time whose share the GPU budget
 // (--gpu-budget) gives the renderer. On the CPU backend the renderer's
 // threads take every core, so a thread of the PNGs' own would only take
 // turns with them (measured on 2 cores: the wall time grew 9%); they are
